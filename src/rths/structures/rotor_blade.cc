@@ -115,6 +115,13 @@ RotorBladeParams RepresentativeBlade5b3p5Hz() {
   // in-plane drag 2 kN, moments from the hinge offset e: M_y = −e F_z, M_z = e F_y.
   const double e = p.hinge.x(), fcf = 290e3, rg = 7.0;
   p.root_load_steady << fcf, -2.0e3, 26.0e3, 0.0, -e * 26.0e3, e * -2.0e3;
+  ApplyHingeRootLoadModel(p, fcf, e, rg);
+  return p;
+}
+
+void ApplyHingeRootLoadModel(RotorBladeParams& p, double fcf, double e, double rg) {
+  p.root_load_displacement.setZero();
+  p.root_load_acceleration.setZero();
   for (int i = 0; i < kBladeModes; ++i) {
     const BladeMode& m = p.modes[i];
     // Tension tilted by the hinge rotations: F_z = F_cf β, F_y = F_cf ζ; moments through e.
@@ -122,13 +129,12 @@ RotorBladeParams RepresentativeBlade5b3p5Hz() {
     p.root_load_displacement(1, i) = fcf * m.lag_rotation;
     p.root_load_displacement(4, i) = -e * fcf * m.flap_rotation;
     p.root_load_displacement(5, i) = e * fcf * m.lag_rotation;
-    // Inertial shears −S_i φ̈ with first mass moments S_i = I_i·(rotation)/r_g, r_g = 7 m.
+    // Inertial shears −S_i φ̈ with first mass moments S_i = I_i·(rotation)/r_g.
     p.root_load_acceleration(2, i) = -m.inertia * m.flap_rotation / rg;
     p.root_load_acceleration(1, i) = -m.inertia * m.lag_rotation / rg;
     p.root_load_acceleration(4, i) = e * m.inertia * m.flap_rotation / rg;
     p.root_load_acceleration(5, i) = -e * m.inertia * m.lag_rotation / rg;
   }
-  return p;
 }
 
 RotorBlade::RotorBlade(RotorBladeParams p) : p_(std::move(p)) {

@@ -111,6 +111,17 @@ struct RotorBladeParams {
 // plausible, documented values, fixed once (data/rotor/blade_5b_3p5hz.toml holds the same set).
 RotorBladeParams RepresentativeBlade5b3p5Hz();
 
+// The data set's root-load model (data/rotor/blade_5b_3p5hz.toml [root_loads]): per mode i with
+// hinge-equivalent rotations w_i, v_i, centrifugal tension F_cf, hinge offset e and gyration
+// radius r_g,
+//   displacement: F_y = F_cf v_i, F_z = F_cf w_i, M_y = −e F_cf w_i, M_z = e F_cf v_i
+//   acceleration: F_y = −I_i v_i / r_g, F_z = −I_i w_i / r_g, M_y = e I_i w_i / r_g,
+//                 M_z = −e I_i v_i / r_g
+// (tension tilted by the hinge rotations, and the inertial shears of first mass moments
+// I_i·rotation/r_g). Fills root_load_displacement and root_load_acceleration from p.modes.
+void ApplyHingeRootLoadModel(RotorBladeParams& p, double centrifugal_force, double hinge_offset,
+                             double gyration_radius);
+
 struct HingeAngles {
   double beta = 0, zeta = 0, theta = 0;              // rad
   double beta_dot = 0, zeta_dot = 0, theta_dot = 0;  // rad/s
