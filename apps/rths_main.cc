@@ -3,7 +3,7 @@
 //   rths run SCENARIO.toml [--set key=value]... [--out DIR] [--csv] [--quiet]
 //   rths table SCENARIO.toml --vary key=a,b,... [--vary ...] [--set ...] [--out DIR]
 //   rths plot DIR [--out OUTDIR]
-//   rths stability FILE.toml [--json]
+//   rths stability FILE.toml [--json]     (a [dde] table, or a rotor-blade scenario)
 //
 // Exit status: 0 completed; 2 bad input (scenario, record, command line); 3 the test stopped
 // abnormally (failsafe, signal, ...); 1 an internal or I/O error.
@@ -121,8 +121,8 @@ int main(int argc, char** argv) {
 
   std::string stability_file;
   bool stability_json = false;
-  auto* stability = app.add_subcommand("stability", "Critical delay of a linear delay system (a [dde] table)");
-  stability->add_option("file", stability_file, "TOML file with a [dde] table: M, C, K, Cd, Kd (SI)")->required();
+  auto* stability = app.add_subcommand("stability", "Critical delay of a linear delay system: a [dde] table, or a rotor-blade scenario (blade + damper slopes c1, c2)");
+  stability->add_option("file", stability_file, "TOML file with a [dde] table (M, C, K, Cd, Kd, SI) or a rotor scenario ([blade], [damper], [stability])")->required();
   stability->add_flag("--json", stability_json, "Print the result as JSON");
 
   try {

@@ -13,6 +13,8 @@
 #include "rths/analysis/dde_stability.h"
 #include "rths/analysis/phase_delay.h"
 #include "rths/core/error.h"
+#include "rths/scenario/rotor_stability.h"
+#include "rths/scenario/scenario.h"
 #include "rths/scenario/table_reader.h"
 
 namespace rths::apps {
@@ -44,13 +46,33 @@ int CmdStability(const std::string& file, bool as_json, std::ostream& out) {
     throw ConfigError(
         fmt::format("{}:{}:{}: TOML syntax error: {}", file, b.line, b.column, e.description()));
   }
+  // A scenario (a blade and a damper) instead of explicit matrices.
+  if (!root_table.contains("dde") && (root_table.contains("blade") || root_table.contains("kind"))) {
+    const auto kind = root_table["kind"].value<std::string>();
+    if (kind && *kind != "rotor_rtds" && *kind != "rotor_steady_state")
+      throw ConfigError::At(file, "kind", fmt::format("\"{}\"", *kind),
+                            "has no delay-stability model: rths stability reads a [dde] table or a "
+                            "rotor-blade scenario", "rotor_rtds, rotor_steady_state");
+    const scenario::Scenario sc = scenario::LoadScenario(file);
+    const scenario::RotorStabilityPrediction p = scenario::PredictRotorStability(sc);
+    if (as_json) {
+      json j = scenario::RotorStabilityJson(p);
+      j["file"] = file;
+      out << j.dump(2) << "\n";
+    } else {
+      out << fmt::format("{}: rotor blade ({} modes) with a delayed damper\n", file,
+                         structures::kBladeModes);
+      out << scenario::FormatRotorStability(p);
+    }
+    return 0;
+  }
   scenario::TableReader root(&root_table, file, "");
   root.OptionalString("name");
   root.OptionalString("description");
   if (!root.Has("dde")) {
     root.Fail("dde", "missing table",
-              "a [dde] table with M and K (and optional C, Cd, Kd) as arrays of rows; "
-              "a scenario file is not accepted here yet");
+              "a [dde] table with M and K (and optional C, Cd, Kd) as arrays of rows, or a "
+              "rotor-blade scenario ([blade] and [damper])");
   }
   scenario::TableReader dde = root.Sub("dde");
   if (!dde.present()) root.Fail("dde", "must be a table", "[dde] with M, K, C, Cd, Kd");
@@ -114,47 +136,12 @@ int CmdStability(const std::string& file, bool as_json, std::ostream& out) {
     phase_rad = analysis::Phase(phase->g, w);
     phase_delay_s = analysis::PhaseDelay(phase->g, w);
   }
-  const bool has_limit = r.limiting_mode >= 0;
 
   if (as_json) {
     json j;
     j["file"] = file;
     j["dof"] = n;
-    j["critical_delay_s"] = NumberOrNull(r.critical_delay_s);
-    j["crossing_frequency_rad_s"] =
-        r.stable_for_all_delays ? json(nullptr) : json(r.crossing_frequency_rad_s);
-    j["stable_for_all_delays"] = r.stable_for_all_delays;
-    j["crossing_mode"] = r.crossing_mode >= 0 ? json(r.crossing_mode + 1) : json(nullptr);
-    j["crossing_mode_share"] = r.crossing_mode >= 0 ? json(r.crossing_mode_share) : json(nullptr);
-    j["omega_max_rad_s"] = r.omega_max_rad_s;
-    json cr = json::array();
-    for (const auto& c : r.crossings) cr.push_back({{"omega_rad_s", c.omega_rad_s}, {"tau0_s", c.tau0_s}});
-    j["crossings"] = cr;
-    j["verification"] = {{"method", "chebyshev_collocation_infinitesimal_generator"},
-                         {"chebyshev_nodes", r.verification_nodes},
-                         {"verify_margin", opt.verify_margin},
-                         {"rightmost_real_at_zero_delay", r.rightmost_real_at_zero},
-                         {"rightmost_real_below", NumberOrNull(r.rightmost_real_below)},
-                         {"rightmost_real_above", NumberOrNull(r.rightmost_real_above)},
-                         {"verified", r.verified}};
-    json modes = json::array();
-    for (const auto& m : r.modes) {
-      const bool crosses = m.stable_without_delay && !m.result.delay_independent;
-      modes.push_back({{"mode", m.index + 1},
-                       {"natural_frequency_rad_s", m.natural_frequency_rad_s},
-                       {"natural_frequency_hz", m.natural_frequency_rad_s / (2.0 * std::numbers::pi)},
-                       {"modal", {{"m", m.modal.m}, {"c", m.modal.c}, {"k", m.modal.k},
-                                  {"c_e", m.modal.c_e}, {"k_e", m.modal.k_e}}},
-                       {"stable_without_delay", m.stable_without_delay},
-                       {"stable_for_all_delays", m.stable_without_delay && m.result.delay_independent},
-                       {"critical_delay_s", crosses ? json(m.result.tau_s) : json(nullptr)},
-                       {"crossing_frequency_rad_s", crosses ? json(m.result.omega_rad_s) : json(nullptr)}});
-    }
-    j["modes"] = modes;
-    j["limiting_mode"] = has_limit ? json(r.limiting_mode + 1) : json(nullptr);
-    j["decoupled_critical_delay_s"] =
-        has_limit ? json(r.modes[r.limiting_mode].result.tau_s) : json(nullptr);
-    j["max_modal_coupling"] = NumberOrNull(r.max_modal_coupling);
+    j.update(scenario::StabilityJson(r, opt));
     if (phase) {
       j["phase_delay"] = {{"num", phase->g.num},
                           {"den", phase->g.den},

@@ -258,4 +258,32 @@ TEST(CliBadInput, StabilityMatrixOfTheWrongSize) {
   ExpectBadInput(RunRths("stability " + f), {"dde_bad.toml", "'dde.K'", "1x2"});
 }
 
+// rths stability on a rotor scenario: blade + damper linearized as the slopes c1, c2.
+TEST(Cli, StabilityOfARotorScenarioNamesSlopeAndMode) {
+  auto f = Write("rotor_stab.toml",
+                 "kind = \"rotor_rtds\"\n[blade]\nfile = \"" + std::string(RTHS_SOURCE_DIR) +
+                     "/data/rotor/blade_5b_3p5hz.toml\"\n[damper]\nmodel = \"piecewise_linear_relief\"\n"
+                     "[stability]\nverify = false\n");
+  fs::path outf = TempDir() / "rotor_stab.json";
+  int rc = std::system((kRths + " stability " + f + " --json > " + outf.string()).c_str());
+  ASSERT_TRUE(WIFEXITED(rc));
+  ASSERT_EQ(WEXITSTATUS(rc), 0);
+  nlohmann::json j;
+  std::ifstream(outf) >> j;
+  EXPECT_GT(j["critical_delay_s"].get<double>(), 0.0);
+  EXPECT_GT(j["crossing_frequency_rad_s"].get<double>(), 0.0);
+  EXPECT_FALSE(j["stable_for_all_delays"].get<bool>());
+  EXPECT_EQ(j["limiting_slope"], "c1");
+  ASSERT_EQ(j["modes"].size(), 8u);
+  EXPECT_EQ(j["modes"][0]["name"], "lag1");
+  EXPECT_TRUE(j["c1"]["critical_delay_s"].is_number());
+}
+TEST(CliBadInput, StabilityOfAScenarioWithABadBladeFile) {
+  auto f = Write("rotor_stab_bad.toml", "kind = \"rotor_rtds\"\n[blade]\nfile = \"missing_blade.toml\"\n"
+                                        "[damper]\nmodel = \"piecewise_linear_relief\"\n");
+  ExpectBadInput(RunRths("stability " + f), {"rotor_stab_bad.toml", "'blade.file'", "missing_blade.toml", "not found"});
+  auto g = Write("rotor_stab_kind.toml", "kind = \"characterization\"\n");
+  ExpectBadInput(RunRths("stability " + g), {"rotor_stab_kind.toml", "'kind'", "characterization"});
+}
+
 }  // namespace

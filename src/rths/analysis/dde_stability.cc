@@ -271,6 +271,20 @@ DdeStabilityResult AnalyzeDelayStability(const DelaySystem& system,
   const double bc = OperatorNorm(s.C) + OperatorNorm(s.Cd);
   const double bk = OperatorNorm(s.K) + OperatorNorm(s.Kd);
   r.omega_max_rad_s = 1.05 * (bc + std::sqrt(bc * bc + 4.0 * lmin * bk)) / (2.0 * lmin);
+  // The same bound in mass-normalized coordinates (L L^T = M, X~ = L^-1 X L^-T) is tighter when
+  // M is badly scaled (|K~| is the largest w_i^2 instead of |K| / lambda_min(M)); both hold, so
+  // the smaller one is used.
+  {
+    const Eigen::LLT<Eigen::MatrixXd> llt(s.M);
+    auto tilde = [&](const Eigen::MatrixXd& x) {
+      const Eigen::MatrixXd y = llt.matrixL().solve(x);
+      return Eigen::MatrixXd(llt.matrixL().solve(y.transpose()).transpose());
+    };
+    const double tc = OperatorNorm(tilde(s.C)) + OperatorNorm(tilde(s.Cd));
+    const double tk = OperatorNorm(tilde(s.K)) + OperatorNorm(tilde(s.Kd));
+    const double w_norm = 1.05 * 0.5 * (tc + std::sqrt(tc * tc + 4.0 * tk));
+    if (std::isfinite(w_norm) && w_norm > 0.0) r.omega_max_rad_s = std::min(r.omega_max_rad_s, w_norm);
+  }
   if (!(r.omega_max_rad_s > 0.0)) r.omega_max_rad_s = 1.0;
 
   // Grid: log-spaced plus the natural frequencies (centres of narrow crossing bands).
@@ -343,6 +357,7 @@ DdeStabilityResult AnalyzeDelayStability(const DelaySystem& system,
   }
   // Enough nodes to resolve exp(s theta) on [-tau, 0] for |Im s| up to w_max (a polynomial of
   // degree ~ w tau / 2 + a dozen), within a size budget of the generator matrix.
+  if (!o.verify) return r;
   const double want = 0.5 * r.omega_max_rad_s * r.critical_delay_s * (1.0 + o.verify_margin) + 12.0;
   const int cap = std::max(o.chebyshev_nodes, static_cast<int>(1600 / (2 * n)));
   r.verification_nodes =

@@ -16,7 +16,9 @@
 // computed (as -P^-1 Q or -Q^-1 P, whichever matrix is better conditioned); the sorted
 // log|z_j(w)| are continuous in w, and each sign change on a log-spaced grid in (0, w_max] is
 // refined by bisection. w_max bounds every crossing: sigma_min(P) <= sigma_max(Q) needs
-// w^2 lambda_min(M) <= w (|C| + |Cd|) + |K| + |Kd|. At a crossing (w_c, z_c) the delays are
+// w^2 lambda_min(M) <= w (|C| + |Cd|) + |K| + |Kd| (and, tighter for a badly scaled M, the same
+// with M^-1/2-normalized matrices: w^2 <= w (|C~| + |Cd~|) + |K~| + |Kd~|; the smaller bound is
+// used). At a crossing (w_c, z_c) the delays are
 // tau = ((-arg z_c) mod 2 pi) / w_c + 2 pi k / w_c; the critical delay is the smallest over
 // all crossings (all roots are in the left half-plane for tau < tau_c when the system is stable
 // at tau = 0, which is checked from the eigenvalues of s^2 M + s (C + Cd) + K + Kd).
@@ -56,6 +58,7 @@ struct DdeStabilityOptions {
   double w_min_ratio = 1e-7;  // grid starts at w_min_ratio * w_max
   int chebyshev_nodes = 24;   // minimum N of the spectral verification (N + 1 points)
   double verify_margin = 0.01;  // rightmost roots checked at tau_c (1 -/+ margin)
+  bool verify = true;           // false: skip the spectral verification (verified stays false)
 };
 
 struct DelayCrossing {
