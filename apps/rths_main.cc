@@ -4,6 +4,7 @@
 //   rths table SCENARIO.toml --vary key=a,b,... [--vary ...] [--set ...] [--out DIR]
 //   rths plot DIR [--out OUTDIR]
 //   rths stability FILE.toml [--json]
+//   rths sweep SWEEP.toml [--out DIR] [--threads N] [--quiet] [--no-plots]
 //
 // Exit status: 0 completed; 2 bad input (scenario, record, command line); 3 the test stopped
 // abnormally (failsafe, signal, ...); 1 an internal or I/O error.
@@ -23,6 +24,7 @@
 #include "rths/scenario/run.h"
 #include "rths/scenario/scenario.h"
 #include "stability_cmd.h"
+#include "sweep_cmd.h"
 #include "table.h"
 
 namespace {
@@ -125,6 +127,16 @@ int main(int argc, char** argv) {
   stability->add_option("file", stability_file, "TOML file with a [dde] table: M, C, K, Cd, Kd (SI)")->required();
   stability->add_flag("--json", stability_json, "Print the result as JSON");
 
+  std::string sweep_file;
+  int sweep_threads = 0;
+  bool no_plots = false;
+  auto* sweep = app.add_subcommand("sweep", "Run a scenario over a grid of keys (sweep.csv, sweep.json, plots)");
+  sweep->add_option("sweep", sweep_file, "Sweep file (.toml): scenario, [grid], [reference]")->required();
+  sweep->add_option("--out", out, "Output directory (default: the file's `out`, else runs/<sweep>-<timestamp>/)");
+  sweep->add_option("--threads", sweep_threads, "Worker threads (default: all cores)")->check(CLI::Range(1, 1024));
+  sweep->add_flag("--quiet", quiet, "No progress output");
+  sweep->add_flag("--no-plots", no_plots, "Do not write the plots");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -138,6 +150,7 @@ int main(int argc, char** argv) {
     if (*run) return CmdRun(path, sets, out, csv, quiet);
     if (*table) return rths::apps::CmdTable(path, varies, sets, out, signals, quiet, &g_stop);
     if (*plot) return CmdPlot(plot_dir, out);
+    if (*sweep) return rths::apps::CmdSweep(sweep_file, out, sweep_threads, quiet, !no_plots, &g_stop);
     if (*stability) return rths::apps::CmdStability(stability_file, stability_json, std::cout);
   } catch (const rths::ConfigError& e) {
     std::cerr << "rths: error: " << e.what() << "\n";

@@ -1,6 +1,6 @@
 rths_library(NAME scenario
   SOURCES table_reader.cc scenario.cc damper_params.cc build.cc run.cc table.cc characterization.cc
-          blade_config.cc
+          blade_config.cc rotor_steady_state.cc sweep.cc
   DEPS rths::hybrid rths::excitation rths::analysis rths::runtime tomlplusplus::tomlplusplus
        nlohmann_json::nlohmann_json)
 target_compile_definitions(rths_scenario PRIVATE RTHS_VERSION="${PROJECT_VERSION}")

@@ -13,6 +13,7 @@
 #include "rths/core/units.h"
 #include "rths/runtime/signal_files.h"
 #include "rths/scenario/characterization.h"
+#include "rths/scenario/rotor_steady_state.h"
 #include "rths/scenario/table_reader.h"
 
 namespace rths::scenario {
@@ -66,6 +67,7 @@ nlohmann::json Tracking(const Recording& rec, const Recording* reference, int fl
 
 RunResult RunScenario(const Scenario& s, const RunOptions& o) {
   if (IsCharacterization(s)) return RunCharacterization(s, o);
+  if (IsRotorSteadyState(s)) return RunRotorSteadyState(s, o);
   return RunScenario(s, BuildTest(s), o);
 }
 
@@ -169,6 +171,7 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
 
 std::string FormatSummary(const nlohmann::json& j) {
   std::string out;
+  if (j.value("kind", "hybrid") == "rotor_steady_state") return FormatRotorSteadyStateSummary(j);
   if (j.value("kind", "hybrid") == "characterization") {
     const auto& mo = j["motion"];
     out += fmt::format("{}: damper {} alone, {} Hz sine, {:.1f} mm/s peak velocity ({:.3f} mm), {} cycles\n",
