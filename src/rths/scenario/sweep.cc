@@ -191,6 +191,24 @@ SweepResult RunSweep(const SweepSpec& sp, const SweepOptions& o) {
         rem /= sp.axes[a].values.size();
       }
       for (std::size_t a = 0; a < sp.axes.size(); ++a) kv.emplace_back(sp.axes[a].key, values[a]);
+      // The reference itself, when it is a grid point, is not run twice (its row is exactly 1).
+      bool is_reference = true;
+      for (std::size_t a = 0; a < sp.axes.size(); ++a) {
+        bool same = false;
+        for (const auto& [k, v] : sp.reference) same = same || (k == sp.axes[a].key && v == values[a]);
+        is_reference = is_reference && same;
+      }
+      if (is_reference && sp.reference.size() == sp.axes.size()) {
+        res.points[i] = res.reference;
+        res.points[i].values = values;
+        done[i] = 1;
+        const std::size_t f = ++finished;
+        if (o.progress) {
+          std::lock_guard<std::mutex> l(progress_mutex);
+          o.progress(static_cast<double>(f) / n);
+        }
+        continue;
+      }
       try {
         SweepPointResult r = Evaluate(WithOverrides(base, kv, sp.path), &z_ref, nullptr, o.stop_flag);
         r.values = values;
