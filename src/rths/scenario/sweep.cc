@@ -144,7 +144,6 @@ SweepSpec ReadSweep(const std::string& path) {
                           "rths sweep runs scenarios of kind = \"rotor_steady_state\"");
   auto check = [&](const std::string& what, const std::vector<std::pair<std::string, double>>& kv) {
     try {
-      WithOverrides(base, kv, path + " (" + what + ")");
       BuildRotorSteadyState(WithOverrides(base, kv, path + " (" + what + ")"));
     } catch (const ConfigError& e) {
       throw ConfigError(fmt::format("{}: {} is not valid for the scenario: {}", path, what, e.what()));
