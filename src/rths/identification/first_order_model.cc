@@ -8,6 +8,7 @@
 #include <string>
 
 #include "rths/actuators/actuator.h"
+#include "rths/actuators/rig_actuator.h"
 #include "rths/actuators/sensors.h"
 #include "rths/core/error.h"
 #include "rths/dampers/damper.h"
@@ -193,6 +194,19 @@ FirstOrderFit IdentifyTransferSystem(actuators::Actuator& actuator, dampers::Dam
                                      const SineSweepSpec& spec, double dt) {
   std::vector<double> r = SineSweep(spec, dt);
   std::vector<double> x(r.size());
+  // A RigActuator co-simulates the specimen at its substep rate (rig_actuator.h) for the sweep.
+  auto* rig = dynamic_cast<actuators::RigActuator*>(&actuator);
+  dampers::Damper* previous = rig ? rig->specimen() : nullptr;
+  const bool cosim = rig && specimen;
+  if (cosim) rig->AttachSpecimen(specimen);
+  struct Restore {
+    actuators::RigActuator* rig;
+    dampers::Damper* previous;
+    bool on;
+    ~Restore() {
+      if (on) rig->AttachSpecimen(previous);
+    }
+  } restore{rig, previous, cosim};
   actuator.Reset();
   if (specimen) specimen->Reset();
   if (lvdt) lvdt->Reset();
@@ -203,7 +217,7 @@ FirstOrderFit IdentifyTransferSystem(actuators::Actuator& actuator, dampers::Dam
     actuator.Advance(dt, r[k], force, specimen ? specimen->current() : 0.0);
     const Motion m1 = actuator.motion();
     if (specimen) {
-      specimen->Advance(dt, m, m1, 0.0);
+      if (!cosim) specimen->Advance(dt, m, m1, 0.0);
       force = specimen->force();
       if (!specimen->healthy()) {
         throw ConfigError::At("", "identification", "t = " + Num((k + 1) * dt) + " s",

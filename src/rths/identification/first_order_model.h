@@ -30,7 +30,9 @@
 // IdentifyTransferSystem runs the sweep on an emulated rig in the loop order of hybrid/: the
 // actuator advances over the step with the command and the specimen's force of the step start,
 // the specimen (if any) is driven with the actuator motion interpolated over the step, the LVDT
-// (if any) measures the end-of-step displacement; then fits.
+// (if any) measures the end-of-step displacement; then fits. A RigActuator instead co-simulates
+// the specimen at its substep rate (it is attached for the sweep and the previous attachment
+// restored after).
 // Configure-time code: allocates and may throw rths::ConfigError.
 #pragma once
 
