@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <vector>
 
@@ -85,7 +86,9 @@ TEST(InertiaCompensatedLoadCell, CompensatedReadingIsTheDamperForceToTheNoiseLev
   p.accelerometer.noise_sigma = 0.5;    // m/s^2
   InertiaCompensatedLoadCell lc(p);
   const double predicted = std::hypot(6.0 * 0.5, 5.0);
-  EXPECT_NEAR(Drive(lc).err_std / predicted, 1.0, 0.03);  // 20000 samples: ~0.5 % std error
+  const double measured = Drive(lc).err_std;
+  std::printf("compensated load cell: error std %.3f N, predicted %.3f N\n", measured, predicted);
+  EXPECT_NEAR(measured / predicted, 1.0, 0.03);  // 20000 samples: ~0.5 % std error
 }
 
 TEST(InertiaCompensatedLoadCell, AutoTuneRecoversTheYokeMass) {
@@ -100,6 +103,7 @@ TEST(InertiaCompensatedLoadCell, AutoTuneRecoversTheYokeMass) {
   const double w = 2 * kPi * 20.0;
   for (int k = 0; k < 2000; ++k) a.push_back(-0.002 * w * w * std::sin(w * k * 1e-3));
   const double k = lc.AutoTune(a);
+  std::printf("auto-tuned k_lc = %.5f kg (yoke 6 kg)\n", k);
   // Standard error of the slope sigma_F / sqrt(S_a) = 2 / sqrt(2000 * 505) = 2.8e-3 kg; the
   // errors-in-variables bias is 6 * 0.05^2 / 505 = 3e-5 kg.
   EXPECT_NEAR(k, 6.0, 0.012);
