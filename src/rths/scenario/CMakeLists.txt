@@ -1,5 +1,5 @@
 rths_library(NAME scenario
-  SOURCES table_reader.cc scenario.cc damper_params.cc build.cc run.cc table.cc characterization.cc
+  SOURCES table_reader.cc scenario.cc damper_params.cc build.cc run.cc table.cc characterization.cc rotor_rtds.cc
           blade_config.cc
   DEPS rths::hybrid rths::excitation rths::analysis rths::runtime tomlplusplus::tomlplusplus
        nlohmann_json::nlohmann_json)

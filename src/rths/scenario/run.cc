@@ -13,6 +13,7 @@
 #include "rths/core/units.h"
 #include "rths/runtime/signal_files.h"
 #include "rths/scenario/characterization.h"
+#include "rths/scenario/rotor_rtds.h"
 #include "rths/scenario/table_reader.h"
 
 namespace rths::scenario {
@@ -66,6 +67,7 @@ nlohmann::json Tracking(const Recording& rec, const Recording* reference, int fl
 
 RunResult RunScenario(const Scenario& s, const RunOptions& o) {
   if (IsCharacterization(s)) return RunCharacterization(s, o);
+  if (IsRotorRtds(s)) return RunRotorRtds(s, o);
   return RunScenario(s, BuildTest(s), o);
 }
 
@@ -180,6 +182,59 @@ std::string FormatSummary(const nlohmann::json& j) {
     if (j.contains("energy_per_cycle_J"))
       out += fmt::format("energy per cycle [J]      {:>8.1f}   equivalent damping [kN*s/m] {:.2f}\n",
                          j["energy_per_cycle_J"].get<double>(), j["equivalent_damping_N_s_per_m"].get<double>() / 1e3);
+    return out;
+  }
+  if (j.value("kind", "hybrid") == "rotor_rtds") {
+    out += fmt::format("{}: rotor RTDS, specimen {}, numerical damper {}, actuator {}, {} Hz, {:.2f} s\n",
+                       j["scenario"].get<std::string>(), j["test"]["specimen"].get<std::string>(),
+                       j["test"]["numerical_damper"].get<std::string>(), j["test"]["actuator"].get<std::string>(),
+                       j["rate_hz"].get<double>(), j["duration_s"].get<double>());
+    const auto& id = j["identification"];
+    if (!id.value("skipped", true))
+      out += fmt::format("identified G_n(s) = {:.1f}/(s + {:.1f})  R^2 = {:.5f}  (seed 000 Eq. 17: 166.5/(s + 169.3))\n",
+                         id["gain_1_s"].get<double>(), id["pole_1_s"].get<double>(), id["r_squared"].get<double>());
+    const auto& c = j["compensator"];
+    if (c.contains("pole_1_s"))
+      out += fmt::format("compensator (s + {:.1f})/{:.1f}: lead {:.2f} ms at 3.5 Hz ({:+.2f} ms residual vs nominal)\n",
+                         c["pole_1_s"].get<double>(), c["gain_1_s"].get<double>(), c["phase_lead_ms_at_3p5hz"].get<double>(),
+                         c["residual_delay_ms_vs_nominal"].get<double>());
+    if (j.contains("stability_prediction") && j["stability_prediction"].is_object()) {
+      const auto& sp = j["stability_prediction"];
+      if (sp.contains("critical_delay_s") && sp["critical_delay_s"].is_number())
+        out += fmt::format("predicted critical delay {:.3f} ms\n", sp["critical_delay_s"].get<double>() * 1e3);
+      else
+        out += "predicted: stable for all delays\n";
+    }
+    out += fmt::format("stop: {} at {:.3f} s\n", j["stop"]["reason"].get<std::string>(), j["stop"]["time_s"].get<double>());
+    const auto& t = j["tracking"];
+    out += fmt::format("tracking z - x from {:.2f} s: rms {:.3f} mm, max {:.3f} mm", t["window_start_s"].get<double>(),
+                       t["rms_error_mm"].get<double>(), t["max_error_mm"].get<double>());
+    if (t.contains("delay_ms")) out += fmt::format(", delay {:.3f} ms", t["delay_ms"].get<double>());
+    out += "\n";
+    const auto& e = j["envelope"];
+    out += fmt::format("actuator utilization: max {:.2f}, above 0.5 {:.1f} %, above 0.75 {:.1f} % (limit {:.2f}: {})\n",
+                       e["max_utilization"].get<double>(), 100 * e["fraction_above_0p5"].get<double>(),
+                       100 * e["fraction_above_0p75"].get<double>(), e["limit"].get<double>(),
+                       e["within_limit"].get<bool>() ? "within" : "EXCEEDED");
+    const auto& p = j["peaks"];
+    out += fmt::format("peaks: z {:.2f} mm, piston velocity {:.1f} mm/s, F_meas {:.2f} kN, F_num {:.2f} kN\n",
+                       p["z_mm"].get<double>(), p["z_dot_mm_s"].get<double>(), p["F_meas_kN"].get<double>(),
+                       p["F_num_kN"].get<double>());
+    if (j.contains("scan")) {
+      const auto& sc = j["scan"];
+      out += "compensator scan (Eq. 20):\n";
+      for (const auto& q : sc["points"])
+        out += fmt::format("  a {:>9.1f}  b {:>9.1f}  extra {:>6.2f} ms  residual {:>6.2f} ms  {} at {:.2f} s\n",
+                           q["a_1_s"].get<double>(), q["b_1_s"].get<double>(), q["extra_delay_ms"].get<double>(),
+                           q["residual_delay_ms"].get<double>(), q["stop_reason"].get<std::string>(),
+                           q["stop_time_s"].get<double>());
+      if (sc.contains("threshold"))
+        out += fmt::format("  threshold: residual delay {:.2f} ms ({})\n", sc["threshold"]["residual_delay_ms"].get<double>(),
+                           sc["threshold"]["stop_reason"].get<std::string>());
+      else
+        out += "  no point tripped the failsafe\n";
+    }
+    out += fmt::format("compute: {:.3f} s wall\n", j["timing"]["wall_s"].get<double>());
     return out;
   }
   auto arr = [](const nlohmann::json& a, int digits) {

@@ -1,0 +1,578 @@
+#include "rths/scenario/rotor_rtds.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+
+#include "rths/actuators/first_order_delay_actuator.h"
+#include "rths/analysis/delay.h"
+#include "rths/analysis/metrics.h"
+#include "rths/analysis/phase_delay.h"
+#include "rths/core/error.h"
+#include "rths/core/units.h"
+#include "rths/runtime/signal_files.h"
+#include "rths/scenario/build.h"
+#include "rths/scenario/table_reader.h"
+
+namespace rths::scenario {
+namespace {
+
+namespace fs = std::filesystem;
+using units::kKN;
+using units::kMm;
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kLeadFrequencyHz = 3.5;  // the rotor frequency, seed 000 Sec. 4
+
+// Seed 000 Step 3: the exact inverse (s + a)/b of G_n = b/(s + a), fed with the numerical model's
+// displacement and velocity (no improper transfer function), command = (ż + a z)/b.
+class InverseFirstOrder final : public compensation::Compensator {
+ public:
+  InverseFirstOrder(double a, double b) : a_(a), b_(b) {}
+  std::string_view name() const override { return "first_order_inverse"; }
+  void Reset() override {}
+  double Command(const Motion& t, double, double) noexcept override { return (t.v + a_ * t.x) / b_; }
+
+ private:
+  double a_, b_;
+};
+
+// The command of an inner compensator delayed by d = (m + f) dt (m whole steps, 0 <= f < 1),
+// linearly interpolated between the held samples: c_out,k = (1 − f) c_{k−m} + f c_{k−m−1}. A
+// preallocated ring buffer; the scan's "extra delay" of the transfer system.
+class DelayedCommand final : public compensation::Compensator {
+ public:
+  DelayedCommand(std::unique_ptr<compensation::Compensator> inner, double delay_s, double dt)
+      : inner_(std::move(inner)) {
+    const double steps = delay_s / dt;
+    m_ = static_cast<int>(std::floor(steps));
+    f_ = steps - m_;
+    buf_.assign(static_cast<std::size_t>(m_ + 2), 0.0);
+  }
+  std::string_view name() const override { return "delayed"; }
+  void Reset() override {
+    if (inner_) inner_->Reset();
+    std::fill(buf_.begin(), buf_.end(), 0.0);
+    head_ = 0;
+  }
+  double Command(const Motion& t, double measured, double current) noexcept override {
+    const double c = inner_ ? inner_->Command(t, measured, current) : t.x;
+    const std::size_t n = buf_.size();
+    head_ = (head_ + 1) % n;
+    buf_[head_] = c;
+    const double cm = buf_[(head_ + n - static_cast<std::size_t>(m_)) % n];
+    const double cm1 = buf_[(head_ + n - static_cast<std::size_t>(m_) - 1) % n];
+    return (1.0 - f_) * cm + f_ * cm1;
+  }
+
+ private:
+  std::unique_ptr<compensation::Compensator> inner_;
+  std::vector<double> buf_;
+  std::size_t head_ = 0;
+  int m_ = 0;
+  double f_ = 0.0;
+};
+
+// A copy of the scenario whose damper table has a model (the rtds defaults differ from BuildTest's).
+void DefaultModel(Scenario& s, const char* table, const char* model) {
+  auto* t = s.root[table].as_table();
+  if (!t) {
+    if (s.root.contains(table)) return;  // not a table: BuildDamper's reader reports it
+    s.root.insert(table, toml::table{});
+    t = s.root[table].as_table();
+  }
+  if (!t->contains("model")) t->insert("model", model);
+}
+
+// One TableReader per damper table so that errors name the right table.
+std::unique_ptr<dampers::Damper> MakeDamper(const Scenario& s, const char* table, std::string* model,
+                                            int* substeps) {
+  return BuildDamper(s, TableReader(s.root[table].as_table(), s.path, table), model, substeps);
+}
+
+// Sweep r(t) = A w(t) sin(2π (f0 t + (f1 − f0) t² / (2T))), w a 1 s half-cosine taper at each end.
+double Sweep(double t, const RotorRtdsSetup& s) {
+  const double T = s.sweep_duration_s, taper = std::min(1.0, 0.1 * T);
+  double w = 1.0;
+  if (t < taper) w = 0.5 * (1 - std::cos(M_PI * t / taper));
+  if (t > T - taper) w = 0.5 * (1 - std::cos(M_PI * std::max(0.0, T - t) / taper));
+  const double ph = 2 * M_PI * (s.sweep_f0_hz * t + (s.sweep_f1_hz - s.sweep_f0_hz) * t * t / (2 * T));
+  return s.sweep_amplitude_m * w * std::sin(ph);
+}
+
+// The span of a channel from sample i0 on.
+std::span<const double> Tail(const Recording& rec, const char* name, std::size_t i0) {
+  auto d = rec.data(rec.Find(name));
+  return i0 < d.size() ? d.subspan(i0) : std::span<const double>{};
+}
+
+double Rms(std::span<const double> a, std::span<const double> b) {
+  double s = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  return a.empty() ? 0.0 : std::sqrt(s / a.size());
+}
+
+double MaxAbsDiff(std::span<const double> a, std::span<const double> b) {
+  double m = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) m = std::max(m, std::abs(a[i] - b[i]));
+  return m;
+}
+
+// First sample of the tracking window: γ = 1 if reached, else the γ-ramp start, else 0.
+std::size_t TrackingStart(const hybrid::RotorRtdsTest& t) {
+  const auto& rec = t.recording();
+  const double full = t.parts().gamma.full_s();
+  const double dt = t.parts().time.dt();
+  const double stop = rec.size() ? rec.data(rec.Find("t")).back() : 0.0;
+  double t0 = full <= stop ? full : 0.0;
+  return static_cast<std::size_t>(std::llround(t0 / dt));
+}
+
+double RunAndRmsError(hybrid::RotorRtdsTest& test, const std::atomic<const char*>* flag) {
+  test.WatchStopFlag(flag);
+  test.Run();
+  const std::size_t i0 = TrackingStart(test);
+  return Rms(Tail(test.recording(), "z", i0), Tail(test.recording(), "x", i0));
+}
+
+}  // namespace
+
+bool IsRotorRtds(const Scenario& s) {
+  auto k = s.root["kind"].value<std::string>();
+  return k && *k == "rotor_rtds";
+}
+
+double CompensatorLead(double a, double b, double f_hz) {
+  return -analysis::PhaseDelay({{1.0, a}, {b}}, 2 * M_PI * f_hz);
+}
+
+RotorRtdsSetup ReadRotorRtds(const Scenario& scen) {
+  RotorRtdsSetup c;
+  c.scenario = scen;
+  Scenario& s = c.scenario;
+  DefaultModel(s, "damper", "hydraulic_baseline");
+  DefaultModel(s, "numerical_damper", "piecewise_linear_relief");
+  TableReader r(&s.root, s.path, "");
+  r.String("name", "");
+  r.String("description", "");
+  r.String("kind", "rotor_rtds", {"rotor_rtds"});
+  c.rate_hz = r.Number("rate_hz", 1000.0, 100.0, 100000.0);
+  c.duration_s = r.Number("duration_s", 20.0, 1e-3, 36000.0);
+  c.blade = ReadBladeConfig(s, r.Sub("blade"));
+  MakeDamper(s, "damper", &c.specimen_model, &c.specimen_substeps);
+  MakeDamper(s, "numerical_damper", &c.numerical_model, &c.numerical_substeps);
+  r.Accept("damper");
+  r.Accept("numerical_damper");
+  r.Accept("stability");  // read by the stability prediction (scenario/rotor_stability.h)
+
+  auto act = r.Sub("actuator");
+  c.actuator_model = act.String("model", "first_order_delay", {"first_order_delay", "none"});
+  c.actuator_tau_s = act.Number("tau_ms", 1e3 / 169.3, 1e-3, 1e4) * 1e-3;
+  c.actuator_delay_s = act.Number("delay_ms", 0.0, 0.0, 1e4) * 1e-3;
+  c.stroke_m = act.Number("stroke_mm", 70.0, 1e-3, 1e5) * kMm;
+  c.force_N = act.Number("force_kN", 50.0, 1e-3, 1e6) * kKN;
+  c.velocity_mps = act.Number("velocity_mm_s", 500.0, 1e-3, 1e6) * kMm;
+  act.CheckUnknown();
+
+  auto id = r.Sub("identification");
+  c.identification_skip = id.Bool("skip", false);
+  c.sweep_f0_hz = id.Number("f0_hz", 0.0, 0.0, 1e3);
+  c.sweep_f1_hz = id.Number("f1_hz", 10.0, 1e-3, 1e3);
+  if (c.sweep_f1_hz <= c.sweep_f0_hz) id.Fail("f1_hz", fmt::format("must exceed f0_hz = {}", c.sweep_f0_hz));
+  if (c.sweep_f1_hz >= 0.5 * c.rate_hz) id.Fail("f1_hz", fmt::format("must be below the Nyquist frequency {} Hz", 0.5 * c.rate_hz));
+  c.sweep_duration_s = id.Number("duration_s", 60.0, 1.0, 3600.0);
+  c.sweep_amplitude_m = id.Number("amplitude_mm", 5.0, 1e-3, 1e3) * kMm;
+  id.CheckUnknown();
+
+  auto comp = r.Sub("compensation");
+  c.compensation_model = comp.String("model", "first_order_inverse", {"first_order_inverse", "none"});
+  c.comp_gain = comp.OptionalNumber("gain_1_s", 1e-6, 1e7);
+  c.comp_pole = comp.OptionalNumber("pole_1_s", 1e-6, 1e7);
+  if (c.comp_gain && !c.comp_pole)
+    comp.Fail("gain_1_s", "needs pole_1_s (give the pole alone to keep the identified gain/pole ratio)");
+  comp.CheckUnknown();
+  if (c.actuator_model == "none") c.identification_skip = true;  // nothing to identify
+  if (c.compensation_model == "first_order_inverse" && c.identification_skip && !(c.comp_gain && c.comp_pole) &&
+      c.actuator_model != "none")
+    comp.Fail("pole_1_s", "identification.skip = true needs both gain_1_s and pole_1_s");
+
+  auto g = r.Sub("gamma");
+  c.gamma.start_s = g.Number("start_s", 3.0, 0.0, 1e6);
+  c.gamma.ramp_s = g.Number("ramp_s", 5.0, 0.0, 1e6);
+  g.CheckUnknown();
+
+  auto lc = r.Sub("load_cell");
+  c.load_cell.compensate_inertia = lc.Bool("inertia_compensation", true);
+  c.load_cell.rod_mass = lc.Number("yoke_mass_kg", 6.0, 0.0, 1e4);
+  c.load_cell.sensor.noise_sigma = lc.Number("noise_kN", 0.02, 0.0, 1e4) * kKN;
+  c.load_cell.sensor.adc_bits = static_cast<int>(lc.Integer("bits", 16, 0, 32));
+  c.load_cell.sensor.adc_range = lc.Number("range_kN", 100.0, 1e-3, 1e6) * kKN;  // ±100 kN Dynacell
+  c.load_cell.sensor.seed = static_cast<std::uint64_t>(lc.Integer("seed", 3, 0, std::numeric_limits<std::int64_t>::max()));
+  lc.CheckUnknown();
+  auto lv = r.Sub("lvdt");
+  c.lvdt.noise_sigma = lv.Number("noise_mm", 0.005, 0.0, 1e3) * kMm;
+  c.lvdt.adc_bits = static_cast<int>(lv.Integer("bits", 16, 0, 32));
+  c.lvdt.adc_range = lv.Number("range_mm", 1.1 * c.stroke_m / kMm, 1e-3, 1e5) * kMm;
+  c.lvdt.seed = static_cast<std::uint64_t>(lv.Integer("seed", 2, 0, std::numeric_limits<std::int64_t>::max()));
+  lv.CheckUnknown();
+
+  auto env = r.Sub("envelope");
+  c.envelope.force_N = env.Number("force_kN", c.force_N / kKN, 1e-3, 1e6) * kKN;
+  c.envelope.velocity_mps = env.Number("velocity_mm_s", c.velocity_mps / kMm, 1e-3, 1e6) * kMm;
+  c.envelope_limit = env.Number("limit", 0.75, 1e-3, 10.0);
+  env.CheckUnknown();
+
+  auto fsr = r.Sub("failsafe");
+  auto& fc = c.failsafe;
+  fc.stroke_m = fsr.Number("stroke_mm", c.stroke_m / kMm, 1e-3, 1e6) * kMm;
+  fc.velocity_mps = fsr.Number("velocity_mm_s", 1.2 * c.velocity_mps / kMm, 1e-3, 1e9) * kMm;
+  fc.force_N = fsr.Number("force_kN", c.force_N / kKN, 1e-3, 1e9) * kKN;
+  fc.response_m = fsr.Number("response_mm", 60.0, 1e-3, 1e9) * kMm;
+  fc.detect_instability = fsr.Bool("instability", true);
+  fc.window_s = fsr.Number("window_s", 0.3, 1e-3, 100.0);
+  fc.growth_factor = fsr.Number("growth_factor", 1.3, 1.0 + 1e-9, 1e6);
+  fc.growth_windows = static_cast<int>(fsr.Integer("growth_windows", 4, 1, 1000));
+  fc.error_floor_m = fsr.Number("error_floor_mm", 1.0, 0.0, 1e6) * kMm;
+  fc.response_floor_m = fsr.Number("response_floor_mm", 40.0, 0.0, 1e6) * kMm;
+  fsr.CheckUnknown();
+
+  auto sc = r.Sub("scan");
+  c.scan_enabled = sc.Bool("enabled", false);
+  c.scan_poles = sc.NumberArray("pole_1_s");
+  for (std::size_t i = 0; i < c.scan_poles.size(); ++i)
+    if (!(c.scan_poles[i] > 0) || !std::isfinite(c.scan_poles[i]))
+      sc.Fail("pole_1_s", fmt::format("entry {} = {} must be a finite positive pole (1/s)", i, c.scan_poles[i]));
+  auto delays = sc.NumberArray("extra_delay_ms");
+  for (std::size_t i = 0; i < delays.size(); ++i) {
+    if (!(delays[i] >= 0) || delays[i] > 1e4)
+      sc.Fail("extra_delay_ms", fmt::format("entry {} = {} must be in [0, 10000] ms", i, delays[i]));
+    c.scan_extra_delays.push_back(delays[i] * 1e-3);
+  }
+  c.scan_duration_s = sc.OptionalNumber("duration_s", 1e-3, 36000.0);
+  sc.CheckUnknown();
+  if (c.scan_enabled && c.actuator_model == "none")
+    sc.Fail("enabled", "the compensator scan needs a transfer system (actuator.model != \"none\")");
+  r.CheckUnknown();
+  return c;
+}
+
+hybrid::RotorRtdsParts RotorRtdsSetup::MakeParts(double a, double b, double extra_delay_s,
+                                                std::optional<double> duration) const {
+  hybrid::RotorRtdsParts p;
+  p.blade = std::make_unique<structures::RotorBlade>(blade.params);
+  p.forcing = blade.forcing;
+  std::string model;
+  p.specimen = MakeDamper(scenario, "damper", &model, &p.specimen_substeps);
+  p.numerical_damper = MakeDamper(scenario, "numerical_damper", &model, &p.numerical_substeps);
+  p.time = TimeBase(rate_hz);
+  p.steps = p.time.StepsIn(duration.value_or(duration_s));
+  if (p.steps < 1) throw ConfigError::At(scenario.path, "duration_s", fmt::format("{}", duration.value_or(duration_s)), "gives no step at this rate");
+  if (actuator_model != "none") {
+    p.actuator = std::make_unique<actuators::FirstOrderDelayActuator>(
+        actuators::FirstOrderDelayActuator::Params{actuator_tau_s, actuator_delay_s}, p.time.dt());
+    std::unique_ptr<compensation::Compensator> comp;
+    if (a > 0) comp = std::make_unique<InverseFirstOrder>(a, b);
+    if (extra_delay_s > 0)
+      comp = std::make_unique<DelayedCommand>(std::move(comp), extra_delay_s, p.time.dt());
+    p.compensator = std::move(comp);
+    p.lvdt = std::make_unique<actuators::DisplacementSensor>(lvdt);
+    p.load_cell = std::make_unique<actuators::LoadCell>(load_cell);
+  }
+  p.gamma = gamma;
+  p.envelope = envelope;
+  p.envelope_limit = envelope_limit;
+  p.failsafe = failsafe;
+  return p;
+}
+
+IdentificationResult IdentifyRig(const RotorRtdsSetup& c) {
+  IdentificationResult res;
+  res.f0_hz = c.sweep_f0_hz;
+  res.f1_hz = c.sweep_f1_hz;
+  res.duration_s = c.sweep_duration_s;
+  res.amplitude_m = c.sweep_amplitude_m;
+  hybrid::RotorRtdsParts p = c.MakeParts(0.0, 1.0, 0.0, 1.0);
+  const TimeBase tb(c.rate_hz);
+  const double dt = tb.dt();
+  const Tick n = tb.StepsIn(c.sweep_duration_s);
+  std::vector<double> r(static_cast<std::size_t>(n)), x(static_cast<std::size_t>(n + 1), 0.0);
+  p.actuator->Reset();
+  p.specimen->Reset();
+  p.lvdt->Reset();
+  Motion m0{};
+  for (Tick k = 0; k < n; ++k) {
+    const double rk = Sweep(tb.TimeOf(k + 1), c);  // the command for the end of the step, held
+    r[static_cast<std::size_t>(k)] = rk;
+    p.actuator->Advance(dt, rk, p.specimen->force(), 0.0);
+    const Motion m1 = p.actuator->motion();
+    for (int j = 1; j <= p.specimen_substeps; ++j)
+      p.specimen->Advance(dt / p.specimen_substeps, Lerp(m0, m1, (j - 1.0) / p.specimen_substeps),
+                          Lerp(m0, m1, static_cast<double>(j) / p.specimen_substeps), 0.0);
+    m0 = m1;
+    x[static_cast<std::size_t>(k + 1)] = p.lvdt->Measure(m1.x);
+  }
+  // Least squares on the exact ZOH discretization of g/(s + p): x_{k+1} = α x_k + β r_k,
+  // α = e^{−p dt}, β = (g/p)(1 − α).
+  double sxx = 0, sxr = 0, srr = 0, sxy = 0, sry = 0;
+  for (Tick k = 0; k < n; ++k) {
+    const double xk = x[static_cast<std::size_t>(k)], rk = r[static_cast<std::size_t>(k)],
+                 y = x[static_cast<std::size_t>(k + 1)];
+    sxx += xk * xk;
+    sxr += xk * rk;
+    srr += rk * rk;
+    sxy += xk * y;
+    sry += rk * y;
+  }
+  const double det = sxx * srr - sxr * sxr;
+  const double alpha = (sxy * srr - sry * sxr) / det, beta = (sry * sxx - sxy * sxr) / det;
+  if (!(det > 0) || !(alpha > 0 && alpha < 1) || !std::isfinite(beta))
+    throw ConfigError::At(c.scenario.path, "identification", "",
+                          fmt::format("the sweep gives no stable first-order model (alpha = {}, beta = {})", alpha, beta));
+  res.model.pole = -std::log(alpha) / dt;
+  res.model.gain = res.model.pole * beta / (1 - alpha);
+  // Simulated response of the fitted model against the measurement.
+  double xs = 0, se = 0, mean = 0, var = 0;
+  for (Tick k = 1; k <= n; ++k) mean += x[static_cast<std::size_t>(k)];
+  mean /= n;
+  for (Tick k = 0; k < n; ++k) {
+    xs = alpha * xs + beta * r[static_cast<std::size_t>(k)];
+    const double e = x[static_cast<std::size_t>(k + 1)] - xs;
+    se += e * e;
+    var += (x[static_cast<std::size_t>(k + 1)] - mean) * (x[static_cast<std::size_t>(k + 1)] - mean);
+  }
+  res.rms_error_m = std::sqrt(se / n);
+  res.r_squared = 1.0 - se / var;
+  return res;
+}
+
+CompensatorScan ScanCompensator(const RotorRtdsSetup& c, const FirstOrderTs& nominal,
+                                const std::atomic<const char*>* flag) {
+  CompensatorScan scan;
+  const double ratio = nominal.gain / nominal.pole;
+  const double lead_nominal = CompensatorLead(nominal.pole, nominal.gain);
+  std::vector<double> poles = c.scan_poles;
+  if (poles.empty())  // from the identified pole upward, logarithmically to 20×
+    for (int i = 0; i < 8; ++i) poles.push_back(nominal.pole * std::pow(20.0, i / 7.0));
+  auto run = [&](double a, double extra) {
+    ScanPoint pt;
+    pt.a = a;
+    pt.b = a * ratio;
+    pt.extra_delay_s = extra;
+    pt.lead_s = CompensatorLead(pt.a, pt.b);
+    pt.residual_delay_s = lead_nominal - pt.lead_s + extra;
+    hybrid::RotorRtdsTest test(c.MakeParts(pt.a, pt.b, extra, c.scan_duration_s));
+    pt.rms_error_m = RunAndRmsError(test, flag);
+    pt.stop_reason = std::string(test.stop().reason);
+    pt.stop_time_s = test.stop().time_s;
+    scan.points.push_back(pt);
+    if (scan.threshold < 0 && pt.stop_reason.rfind("failsafe:", 0) == 0)
+      scan.threshold = static_cast<int>(scan.points.size()) - 1;
+    return pt.stop_reason;
+  };
+  for (double a : poles) {
+    if (run(a, 0.0) == "signal") return scan;
+  }
+  for (double d : c.scan_extra_delays) {
+    if (run(poles.back(), d) == "signal") return scan;
+  }
+  return scan;
+}
+
+RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
+  const RotorRtdsSetup c = ReadRotorRtds(s);
+  auto t0 = std::chrono::steady_clock::now();
+  RunResult res;
+  nlohmann::json& j = res.summary;
+  j["rths_version"] = RTHS_VERSION;
+  j["scenario"] = s.name;
+  j["scenario_file"] = s.path;
+  j["overrides"] = s.overrides;
+  j["kind"] = "rotor_rtds";
+  j["mode"] = "virtual";
+  j["rate_hz"] = c.rate_hz;
+  j["duration_s"] = c.duration_s;
+
+  // (a) Transfer-system identification (seed 000 Step 2).
+  IdentificationResult id;
+  FirstOrderTs nominal;
+  if (!c.identification_skip) {
+    id = IdentifyRig(c);
+    nominal = id.model;
+    j["identification"] = {{"skipped", false},
+                           {"gain_1_s", id.model.gain},
+                           {"pole_1_s", id.model.pole},
+                           {"r_squared", id.r_squared},
+                           {"rms_error_mm", id.rms_error_m / kMm},
+                           {"sweep", {{"f0_hz", id.f0_hz}, {"f1_hz", id.f1_hz}, {"duration_s", id.duration_s},
+                                      {"amplitude_mm", id.amplitude_m / kMm}}},
+                           {"seed_000_eq17", {{"gain_1_s", 166.5}, {"pole_1_s", 169.3}}}};
+  } else {
+    j["identification"] = {{"skipped", true}};
+  }
+  // The compensator: given, given pole with the identified ratio (Eq. 20), or the nominal inverse.
+  double a = 0, b = 1;
+  if (c.compensation_model == "first_order_inverse" && c.actuator_model != "none") {
+    if (c.comp_gain && c.comp_pole) {
+      a = *c.comp_pole;
+      b = *c.comp_gain;
+      if (c.identification_skip) nominal = {b, a};
+    } else if (c.comp_pole) {
+      a = *c.comp_pole;
+      b = a * nominal.gain / nominal.pole;
+    } else {
+      a = nominal.pole;
+      b = nominal.gain;
+    }
+  }
+  nlohmann::json comp = {{"model", c.actuator_model == "none" ? "none (direct coupling)" : c.compensation_model}};
+  if (a > 0) {
+    const double lead = CompensatorLead(a, b), lead_nom = CompensatorLead(nominal.pole, nominal.gain);
+    comp["gain_1_s"] = b;
+    comp["pole_1_s"] = a;
+    comp["phase_lead_ms_at_3p5hz"] = lead * 1e3;
+    comp["nominal_phase_lead_ms_at_3p5hz"] = lead_nom * 1e3;
+    comp["residual_delay_ms_vs_nominal"] = (lead_nom - lead) * 1e3;
+  }
+  j["compensator"] = comp;
+
+  // (b) Predicted critical delay (seed 000 Sec. 4). CALL SITE for the lead's
+  // scenario/rotor_stability.h: j["stability_prediction"] = RotorStabilityJson(PredictRotorStability(s));
+  // filled once that part is merged into this branch.
+  j["stability_prediction"] = nullptr;
+
+  // (c) The RTDS test.
+  hybrid::RotorRtdsTest test(c.MakeParts(a, b));
+  test.WatchStopFlag(o.stop_flag);
+  std::function<void(Tick, Tick)> progress;
+  if (o.progress) progress = [&](Tick k, Tick n) { o.progress(n ? static_cast<double>(k) / n : 1.0); };
+  const hybrid::StopInfo stop = test.Run(progress, std::max<Tick>(1, test.parts().steps / 100));
+  const auto& rec = test.recording();
+  const double dt = test.parts().time.dt();
+  j["steps"] = test.parts().steps;
+  j["test"] = {{"blade", c.blade.source},
+               {"forcing", c.blade.forcing == structures::DamperForcing::kExact ? "exact" : "small_angle"},
+               {"specimen", c.specimen_model},
+               {"specimen_substeps", c.specimen_substeps},
+               {"numerical_damper", c.numerical_model},
+               {"numerical_substeps", c.numerical_substeps},
+               {"actuator", c.actuator_model},
+               {"reference_length_mm", test.reference_length() / kMm}};
+  j["stop"] = {{"reason", std::string(stop.reason)}, {"time_s", stop.time_s}};
+  j["gamma"] = {{"start_s", c.gamma.start_s}, {"ramp_s", c.gamma.ramp_s}, {"full_s", c.gamma.full_s()},
+                {"reached_1", stop.time_s >= c.gamma.full_s()}};
+  const auto& es = test.envelope_stats();
+  j["envelope"] = {{"force_kN", c.envelope.force_N / kKN},
+                   {"velocity_mm_s", c.envelope.velocity_mps / kMm},
+                   {"limit", c.envelope_limit},
+                   {"max_utilization", es.max_utilization},
+                   {"fraction_above_0p5", es.fraction_above_0p5()},
+                   {"fraction_above_0p75", es.fraction_above_0p75()},
+                   {"fraction_above_limit", es.fraction_above_limit()},
+                   {"within_limit", es.max_utilization <= c.envelope_limit}};
+  // Tracking over the γ = 1 part (or the whole run when γ = 1 was never reached).
+  const std::size_t i0 = TrackingStart(test);
+  auto z = Tail(rec, "z", i0), x = Tail(rec, "x", i0);
+  nlohmann::json tr = {{"window_start_s", static_cast<double>(i0) * dt},
+                       {"window_end_s", stop.time_s},
+                       {"gamma_1_window", stop.time_s >= c.gamma.full_s()},
+                       {"rms_error_mm", Rms(z, x) / kMm},
+                       {"max_error_mm", MaxAbsDiff(z, x) / kMm}};
+  if (c.actuator_model != "none") {
+    try {
+      auto d = analysis::EstimateDelay(z, x, dt, -0.05, 0.05);
+      tr["delay_ms"] = d.lag_s * 1e3;
+      tr["delay_correlation"] = d.correlation;
+    } catch (const ConfigError& e) {
+      tr["note"] = std::string("delay not estimated: ") + e.what();
+    }
+  }
+  j["tracking"] = tr;
+  auto peak = [&](const char* name) { return analysis::PeakAbs(rec.data(rec.Find(name))); };
+  j["peaks"] = {{"z_mm", peak("z") / kMm},          {"x_mm", peak("x") / kMm},
+                {"z_dot_mm_s", peak("z_dot") / kMm}, {"v_mm_s", peak("v") / kMm},
+                {"F_meas_kN", peak("F_meas") / kKN}, {"F_specimen_kN", peak("F_specimen") / kKN},
+                {"F_num_kN", peak("F_num") / kKN},   {"F_fb_kN", peak("F_fb") / kKN}};
+  {
+    auto fs_ = Tail(rec, "F_specimen", i0), fn = Tail(rec, "F_num", i0);
+    auto rms = [](std::span<const double> v) {
+      double q = 0;
+      for (double e : v) q += e * e;
+      return v.empty() ? 0.0 : std::sqrt(q / v.size());
+    };
+    j["damper_force"] = {{"window_start_s", static_cast<double>(i0) * dt},
+                         {"specimen_rms_kN", rms(fs_) / kKN},
+                         {"specimen_peak_kN", analysis::PeakAbs(fs_) / kKN},
+                         {"numerical_rms_kN", rms(fn) / kKN},
+                         {"numerical_peak_kN", analysis::PeakAbs(fn) / kKN},
+                         {"specimen_minus_numerical_rms_kN", Rms(fs_, fn) / kKN}};
+  }
+
+  // The Eq. (20) scan.
+  CompensatorScan scan;
+  if (c.scan_enabled && stop.reason != "signal") {
+    scan = ScanCompensator(c, nominal, o.stop_flag);
+    nlohmann::json pts = nlohmann::json::array();
+    for (const auto& p : scan.points)
+      pts.push_back({{"a_1_s", p.a}, {"b_1_s", p.b}, {"extra_delay_ms", p.extra_delay_s * 1e3},
+                     {"lead_ms_at_3p5hz", p.lead_s * 1e3}, {"residual_delay_ms", p.residual_delay_s * 1e3},
+                     {"stop_reason", p.stop_reason}, {"stop_time_s", p.stop_time_s},
+                     {"rms_error_mm", p.rms_error_m / kMm}});
+    nlohmann::json sj = {{"points", pts}, {"tripped", scan.threshold >= 0}};
+    if (scan.threshold >= 0) {
+      const auto& p = scan.points[static_cast<std::size_t>(scan.threshold)];
+      sj["threshold"] = {{"a_1_s", p.a}, {"b_1_s", p.b}, {"extra_delay_ms", p.extra_delay_s * 1e3},
+                         {"residual_delay_ms", p.residual_delay_s * 1e3}, {"stop_reason", p.stop_reason},
+                         {"stop_time_s", p.stop_time_s}};
+      if (scan.threshold > 0)
+        sj["last_stable_residual_delay_ms"] =
+            scan.points[static_cast<std::size_t>(scan.threshold - 1)].residual_delay_s * 1e3;
+    }
+    sj["predicted_critical_delay_ms"] = nullptr;  // from stability_prediction once merged
+    sj["seed_000"] = {{"experimental_critical_delay_ms", 1.8}, {"predicted_critical_delay_ms", 0.75}};
+    j["scan"] = sj;
+  }
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  j["timing"] = {{"wall_s", wall}};
+  j["recording"] = {{"samples", rec.size()}, {"overflows", rec.overflows()}};
+  res.exit_code = stop.reason == "completed" ? 0 : 3;
+
+  if (!o.out_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(o.out_dir, ec);
+    if (ec) throw std::runtime_error(fmt::format("{}: cannot create the output directory: {}", o.out_dir, ec.message()));
+    if (o.write_signals) {
+      std::string h5 = (fs::path(o.out_dir) / "signals.h5").string();
+      runtime::WriteSignalsHdf5(h5, rec, {s.name, c.rate_hz, {{"kind", "rotor_rtds"}, {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}});
+      res.files.push_back(h5);
+    }
+    if (o.csv) {
+      std::string csv = (fs::path(o.out_dir) / "signals.csv").string();
+      runtime::WriteSignalsCsv(csv, rec);
+      res.files.push_back(csv);
+    }
+    if (c.scan_enabled) {
+      std::string csv = (fs::path(o.out_dir) / "scan.csv").string();
+      std::ofstream f(csv);
+      f << "a_1_s,b_1_s,extra_delay_ms,lead_ms_at_3p5hz,residual_delay_ms,stop_reason,stop_time_s,rms_error_mm\n";
+      for (const auto& p : scan.points)
+        f << fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g}\n", p.a, p.b, p.extra_delay_s * 1e3,
+                         p.lead_s * 1e3, p.residual_delay_s * 1e3, p.stop_reason, p.stop_time_s, p.rms_error_m / kMm);
+      f.close();
+      if (!f) throw std::runtime_error(fmt::format("{}: error writing the scan", csv));
+      res.files.push_back(csv);
+    }
+    std::string sj = (fs::path(o.out_dir) / "summary.json").string();
+    std::ofstream f(sj);
+    f << j.dump(2) << "\n";
+    f.close();
+    if (!f) throw std::runtime_error(fmt::format("{}: error writing the summary", sj));
+    res.files.insert(res.files.begin(), sj);
+  }
+  return res;
+}
+
+}  // namespace rths::scenario

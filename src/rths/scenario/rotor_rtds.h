@@ -1,0 +1,114 @@
+// rths scenario: the real-time dynamic substructuring test of the rotor lag damper (seed 000
+// Sec. 3, Fig. 4), `kind = "rotor_rtds"` — every key is documented in docs/scenarios.md.
+//
+// A run does, in order (seed 000 Sec. 3.1, the robust transfer-system design):
+//   (a) transfer-system identification (Step 2): a sine sweep r(t) = A w(t) sin(2π (f0 t +
+//       (f1 − f0) t² / (2 T))) from f0 to f1 over T (seed: 0–10 Hz, 60 s, ±5 mm; w a 1 s
+//       half-cosine taper at both ends) is commanded to the emulated rig loaded by the specimen,
+//       the LVDT records x, and the first-order model G_n(s) = g/(s + p) (Eq. 17) is fitted
+//       (identification/first_order_model.h). Skipped when [compensation] gives gain and pole
+//       or [identification] skip = true;
+//   (b) the predicted critical delay of the loop (scenario/rotor_stability.h, seed 000 Sec. 4);
+//   (c) the RTDS test (hybrid/rotor_rtds_test.h) with the feed-forward inverse (s + a)/b
+//       (Step 3: a = p, b = g for the nominal inverse) and the γ-compensator (Step 4).
+// The Eq. (20) experiment ([scan] enabled = true): the compensator is "reduced" by increasing
+// numerator and denominator keeping their ratio (seed 000 Sec. 4), (s + a)/(a g/p) for a from
+// the identified pole upward (optionally followed by an added pure delay of the transfer system,
+// extra_delay_ms, the continuation past no compensation at all), one RTDS test per point; the
+// first point whose test the failsafe stops is the threshold. Per point: the phase lead of the
+// compensator at 3.5 Hz (analysis/phase_delay.h), the residual delay against the nominal inverse
+//   τ_res = lead_nominal(3.5 Hz) − lead(a)(3.5 Hz) + extra delay,
+// the stop reason and time. scan.csv and summary.json `scan` hold them, with the predicted
+// critical delay beside the threshold's τ_res.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "rths/hybrid/rotor_rtds_test.h"
+#include "rths/scenario/blade_config.h"
+#include "rths/scenario/run.h"
+
+namespace rths::scenario {
+
+bool IsRotorRtds(const Scenario& s);
+
+// The transfer-system model the compensator inverts: G(s) = gain / (s + pole), 1/s units.
+struct FirstOrderTs {
+  double gain = 0.0, pole = 0.0;
+};
+
+struct IdentificationResult {
+  bool skipped = false;
+  FirstOrderTs model;
+  double r_squared = 0.0, rms_error_m = 0.0;
+  double f0_hz = 0, f1_hz = 0, duration_s = 0, amplitude_m = 0;
+};
+
+// Everything a rotor_rtds scenario defines, read and checked once (unknown keys and bad values
+// are ConfigErrors naming the file, key and value). MakeParts builds a fresh test from it.
+struct RotorRtdsSetup {
+  Scenario scenario;  // with the damper models' defaults filled in
+  BladeConfig blade;
+  double rate_hz = 1000.0, duration_s = 20.0;
+  std::string specimen_model, numerical_model;
+  int specimen_substeps = 1, numerical_substeps = 1;
+  std::string actuator_model;  // "first_order_delay" | "none"
+  double actuator_tau_s = 1.0 / 169.3, actuator_delay_s = 0.0;
+  double stroke_m = 0.07, force_N = 50e3, velocity_mps = 0.5;
+  // identification
+  bool identification_skip = false;
+  double sweep_f0_hz = 0.0, sweep_f1_hz = 10.0, sweep_duration_s = 60.0, sweep_amplitude_m = 5e-3;
+  // compensation
+  std::string compensation_model;  // "first_order_inverse" | "none"
+  std::optional<double> comp_gain, comp_pole;
+  // instrumentation
+  actuators::SensorParams lvdt;
+  actuators::LoadCellParams load_cell;
+  hybrid::GammaRamp gamma;
+  hybrid::RtdsEnvelope envelope;
+  double envelope_limit = 0.75;
+  hybrid::FailsafeConfig failsafe;
+  // scan
+  bool scan_enabled = false;
+  std::vector<double> scan_poles;        // a values (1/s)
+  std::vector<double> scan_extra_delays;  // s, applied with the last a
+  std::optional<double> scan_duration_s;
+
+  // A fresh test: compensator (s + a)/b (none when a <= 0), extra pure delay of the command.
+  hybrid::RotorRtdsParts MakeParts(double a, double b, double extra_delay_s = 0.0,
+                                   std::optional<double> duration_s = {}) const;
+};
+
+RotorRtdsSetup ReadRotorRtds(const Scenario& s);
+
+// Step 2: the sweep on the emulated rig loaded by the specimen and the first-order fit.
+IdentificationResult IdentifyRig(const RotorRtdsSetup& setup);
+
+struct ScanPoint {
+  double a = 0, b = 0, extra_delay_s = 0;
+  double lead_s = 0;            // phase lead of (s + a)/b at 3.5 Hz
+  double residual_delay_s = 0;  // lead_nominal − lead + extra delay
+  std::string stop_reason;
+  double stop_time_s = 0;
+  double rms_error_m = 0;       // z − x over the γ = 1 part (or up to the stop)
+};
+
+struct CompensatorScan {
+  std::vector<ScanPoint> points;
+  int threshold = -1;  // index of the first point that tripped (-1: none)
+};
+
+// The Eq. (20) scan with the nominal model (gain, pole).
+CompensatorScan ScanCompensator(const RotorRtdsSetup& setup, const FirstOrderTs& nominal,
+                                const std::atomic<const char*>* stop_flag = nullptr);
+
+// Phase lead of (s + a)/b at f (s): −PhaseDelay.
+double CompensatorLead(double a, double b, double f_hz = 3.5);
+
+RunResult RunRotorRtds(const Scenario& s, const RunOptions& o);
+
+}  // namespace rths::scenario
