@@ -70,6 +70,7 @@ int CmdRun(const std::string& path, const std::vector<std::string>& sets, std::s
   o.csv = csv;
   o.stop_flag = &g_stop;
   o.progress = MakeProgress(quiet, s.name);
+  if (!quiet) o.message = [](const std::string& m) { std::fprintf(stderr, "%s\n", m.c_str()); };
   auto r = rths::scenario::RunScenario(s, o);
   std::cout << rths::scenario::FormatSummary(r.summary);
   std::cout << "written: " << out << "/ (";

@@ -12,10 +12,13 @@
 #include "rths/analysis/delay.h"
 #include "rths/analysis/metrics.h"
 #include "rths/analysis/phase_delay.h"
+#include "rths/compensation/first_order_inverse.h"
 #include "rths/core/error.h"
 #include "rths/core/units.h"
+#include "rths/identification/first_order_model.h"
 #include "rths/runtime/signal_files.h"
 #include "rths/scenario/build.h"
+#include "rths/scenario/rotor_stability.h"
 #include "rths/scenario/table_reader.h"
 
 namespace rths::scenario {
@@ -27,19 +30,6 @@ using units::kMm;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kLeadFrequencyHz = 3.5;  // the rotor frequency, seed 000 Sec. 4
-
-// Seed 000 Step 3: the exact inverse (s + a)/b of G_n = b/(s + a), fed with the numerical model's
-// displacement and velocity (no improper transfer function), command = (ż + a z)/b.
-class InverseFirstOrder final : public compensation::Compensator {
- public:
-  InverseFirstOrder(double a, double b) : a_(a), b_(b) {}
-  std::string_view name() const override { return "first_order_inverse"; }
-  void Reset() override {}
-  double Command(const Motion& t, double, double) noexcept override { return (t.v + a_ * t.x) / b_; }
-
- private:
-  double a_, b_;
-};
 
 // The command of an inner compensator delayed by d = (m + f) dt (m whole steps, 0 <= f < 1),
 // linearly interpolated between the held samples: c_out,k = (1 − f) c_{k−m} + f c_{k−m−1}. A
@@ -92,16 +82,6 @@ void DefaultModel(Scenario& s, const char* table, const char* model) {
 std::unique_ptr<dampers::Damper> MakeDamper(const Scenario& s, const char* table, std::string* model,
                                             int* substeps) {
   return BuildDamper(s, TableReader(s.root[table].as_table(), s.path, table), model, substeps);
-}
-
-// Sweep r(t) = A w(t) sin(2π (f0 t + (f1 − f0) t² / (2T))), w a 1 s half-cosine taper at each end.
-double Sweep(double t, const RotorRtdsSetup& s) {
-  const double T = s.sweep_duration_s, taper = std::min(1.0, 0.1 * T);
-  double w = 1.0;
-  if (t < taper) w = 0.5 * (1 - std::cos(M_PI * t / taper));
-  if (t > T - taper) w = 0.5 * (1 - std::cos(M_PI * std::max(0.0, T - t) / taper));
-  const double ph = 2 * M_PI * (s.sweep_f0_hz * t + (s.sweep_f1_hz - s.sweep_f0_hz) * t * t / (2 * T));
-  return s.sweep_amplitude_m * w * std::sin(ph);
 }
 
 // The span of a channel from sample i0 on.
@@ -275,7 +255,7 @@ hybrid::RotorRtdsParts RotorRtdsSetup::MakeParts(double a, double b, double extr
     p.actuator = std::make_unique<actuators::FirstOrderDelayActuator>(
         actuators::FirstOrderDelayActuator::Params{actuator_tau_s, actuator_delay_s}, p.time.dt());
     std::unique_ptr<compensation::Compensator> comp;
-    if (a > 0) comp = std::make_unique<InverseFirstOrder>(a, b);
+    if (a > 0) comp = std::make_unique<compensation::FirstOrderInverse>(identification::FirstOrderModel{b, a});
     if (extra_delay_s > 0)
       comp = std::make_unique<DelayedCommand>(std::move(comp), extra_delay_s, p.time.dt());
     p.compensator = std::move(comp);
@@ -291,61 +271,21 @@ hybrid::RotorRtdsParts RotorRtdsSetup::MakeParts(double a, double b, double extr
 
 IdentificationResult IdentifyRig(const RotorRtdsSetup& c) {
   IdentificationResult res;
-  res.f0_hz = c.sweep_f0_hz;
-  res.f1_hz = c.sweep_f1_hz;
-  res.duration_s = c.sweep_duration_s;
-  res.amplitude_m = c.sweep_amplitude_m;
-  hybrid::RotorRtdsParts p = c.MakeParts(0.0, 1.0, 0.0, 1.0);
+  identification::SineSweepSpec spec;
+  spec.f0_hz = res.f0_hz = c.sweep_f0_hz;
+  spec.f1_hz = res.f1_hz = c.sweep_f1_hz;
+  spec.duration_s = res.duration_s = c.sweep_duration_s;
+  spec.amplitude_m = res.amplitude_m = c.sweep_amplitude_m;
+  spec.taper_s = std::min(1.0, 0.1 * spec.duration_s);
   const TimeBase tb(c.rate_hz);
-  const double dt = tb.dt();
-  const Tick n = tb.StepsIn(c.sweep_duration_s);
-  std::vector<double> r(static_cast<std::size_t>(n)), x(static_cast<std::size_t>(n + 1), 0.0);
-  p.actuator->Reset();
-  p.specimen->Reset();
-  p.lvdt->Reset();
-  Motion m0{};
-  for (Tick k = 0; k < n; ++k) {
-    const double rk = Sweep(tb.TimeOf(k + 1), c);  // the command for the end of the step, held
-    r[static_cast<std::size_t>(k)] = rk;
-    p.actuator->Advance(dt, rk, p.specimen->force(), 0.0);
-    const Motion m1 = p.actuator->motion();
-    for (int j = 1; j <= p.specimen_substeps; ++j)
-      p.specimen->Advance(dt / p.specimen_substeps, Lerp(m0, m1, (j - 1.0) / p.specimen_substeps),
-                          Lerp(m0, m1, static_cast<double>(j) / p.specimen_substeps), 0.0);
-    m0 = m1;
-    x[static_cast<std::size_t>(k + 1)] = p.lvdt->Measure(m1.x);
-  }
-  // Least squares on the exact ZOH discretization of g/(s + p): x_{k+1} = α x_k + β r_k,
-  // α = e^{−p dt}, β = (g/p)(1 − α).
-  double sxx = 0, sxr = 0, srr = 0, sxy = 0, sry = 0;
-  for (Tick k = 0; k < n; ++k) {
-    const double xk = x[static_cast<std::size_t>(k)], rk = r[static_cast<std::size_t>(k)],
-                 y = x[static_cast<std::size_t>(k + 1)];
-    sxx += xk * xk;
-    sxr += xk * rk;
-    srr += rk * rk;
-    sxy += xk * y;
-    sry += rk * y;
-  }
-  const double det = sxx * srr - sxr * sxr;
-  const double alpha = (sxy * srr - sry * sxr) / det, beta = (sry * sxx - sxy * sxr) / det;
-  if (!(det > 0) || !(alpha > 0 && alpha < 1) || !std::isfinite(beta))
-    throw ConfigError::At(c.scenario.path, "identification", "",
-                          fmt::format("the sweep gives no stable first-order model (alpha = {}, beta = {})", alpha, beta));
-  res.model.pole = -std::log(alpha) / dt;
-  res.model.gain = res.model.pole * beta / (1 - alpha);
-  // Simulated response of the fitted model against the measurement.
-  double xs = 0, se = 0, mean = 0, var = 0;
-  for (Tick k = 1; k <= n; ++k) mean += x[static_cast<std::size_t>(k)];
-  mean /= n;
-  for (Tick k = 0; k < n; ++k) {
-    xs = alpha * xs + beta * r[static_cast<std::size_t>(k)];
-    const double e = x[static_cast<std::size_t>(k + 1)] - xs;
-    se += e * e;
-    var += (x[static_cast<std::size_t>(k + 1)] - mean) * (x[static_cast<std::size_t>(k + 1)] - mean);
-  }
-  res.rms_error_m = std::sqrt(se / n);
-  res.r_squared = 1.0 - se / var;
+  spec.Validate(c.scenario.path, "identification", tb.dt());
+  // The emulated rig loaded by the specimen, LVDT noise: a fresh set of parts.
+  hybrid::RotorRtdsParts p = c.MakeParts(0.0, 1.0, 0.0, 1.0);
+  const auto fit = identification::IdentifyTransferSystem(*p.actuator, p.specimen.get(), p.lvdt.get(), spec, tb.dt());
+  res.model = {fit.model.gain, fit.model.pole};
+  res.r_squared = fit.r_squared;
+  res.rms_error_m = fit.rms_error_m;
+  res.equation_error_model = {fit.equation_error_model.gain, fit.equation_error_model.pole};
   return res;
 }
 
@@ -399,14 +339,26 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
   // (a) Transfer-system identification (seed 000 Step 2).
   IdentificationResult id;
   FirstOrderTs nominal;
+  auto since = [](std::chrono::steady_clock::time_point a) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
+  };
+  auto note = [&](const std::string& m) {
+    if (o.message) o.message(m);
+  };
+  double t_id = 0, t_pred = 0, t_test = 0, t_scan = 0;
   if (!c.identification_skip) {
+    auto ta = std::chrono::steady_clock::now();
     id = IdentifyRig(c);
+    t_id = since(ta);
+    note(fmt::format("identified G_n(s) = {:.2f}/(s + {:.2f}), R^2 = {:.5f} ({:.0f} s sweep {}-{} Hz, +-{} mm)",
+                     id.model.gain, id.model.pole, id.r_squared, id.duration_s, id.f0_hz, id.f1_hz, id.amplitude_m / kMm));
     nominal = id.model;
     j["identification"] = {{"skipped", false},
                            {"gain_1_s", id.model.gain},
                            {"pole_1_s", id.model.pole},
                            {"r_squared", id.r_squared},
                            {"rms_error_mm", id.rms_error_m / kMm},
+                           {"equation_error_model", {{"gain_1_s", id.equation_error_model.gain}, {"pole_1_s", id.equation_error_model.pole}}},
                            {"sweep", {{"f0_hz", id.f0_hz}, {"f1_hz", id.f1_hz}, {"duration_s", id.duration_s},
                                       {"amplitude_mm", id.amplitude_m / kMm}}},
                            {"seed_000_eq17", {{"gain_1_s", 166.5}, {"pole_1_s", 169.3}}}};
@@ -439,17 +391,32 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
   }
   j["compensator"] = comp;
 
-  // (b) Predicted critical delay (seed 000 Sec. 4). CALL SITE for the lead's
-  // scenario/rotor_stability.h: j["stability_prediction"] = RotorStabilityJson(PredictRotorStability(s));
-  // filled once that part is merged into this branch.
-  j["stability_prediction"] = nullptr;
+  // (b) Predicted critical delay (seed 000 Sec. 4, scenario/rotor_stability.h), printed before the
+  // test starts; the quick prediction (no spectral verification unless stability.verify = true).
+  nlohmann::json prediction;
+  double predicted_tau = kInf;
+  {
+    auto ta = std::chrono::steady_clock::now();
+    const auto pr = PredictRotorStability(s, /*verify=*/false);
+    t_pred = since(ta);
+    prediction = RotorStabilityJson(pr);
+    predicted_tau = pr.critical_delay_s;
+    note(std::isfinite(predicted_tau)
+             ? fmt::format("predicted critical delay {:.2f} ms (slope {}, mode {}); compensator residual delay {:.2f} ms",
+                           predicted_tau * 1e3, pr.limiting_slope, pr.limiting_mode + 1,
+                           a > 0 ? (CompensatorLead(nominal.pole, nominal.gain) - CompensatorLead(a, b)) * 1e3 : 0.0)
+             : std::string("predicted: stable for all delays"));
+  }
+  j["stability_prediction"] = prediction;
 
   // (c) The RTDS test.
+  auto t_start = std::chrono::steady_clock::now();
   hybrid::RotorRtdsTest test(c.MakeParts(a, b));
   test.WatchStopFlag(o.stop_flag);
   std::function<void(Tick, Tick)> progress;
   if (o.progress) progress = [&](Tick k, Tick n) { o.progress(n ? static_cast<double>(k) / n : 1.0); };
   const hybrid::StopInfo stop = test.Run(progress, std::max<Tick>(1, test.parts().steps / 100));
+  t_test = since(t_start);
   const auto& rec = test.recording();
   const double dt = test.parts().time.dt();
   j["steps"] = test.parts().steps;
@@ -473,6 +440,25 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
                    {"fraction_above_0p75", es.fraction_above_0p75()},
                    {"fraction_above_limit", es.fraction_above_limit()},
                    {"within_limit", es.max_utilization <= c.envelope_limit}};
+  {
+    // The same over the tracking window (γ = 1 when reached: the seed's Fig. 9 data).
+    auto u = Tail(rec, "utilization", TrackingStart(test));
+    double mx = 0;
+    std::size_t n5 = 0, n75 = 0, nl = 0;
+    for (double e : u) {
+      mx = std::max(mx, e);
+      n5 += e > 0.5;
+      n75 += e > 0.75;
+      nl += e > c.envelope_limit;
+    }
+    const double n = u.empty() ? 1.0 : static_cast<double>(u.size());
+    j["envelope"]["window"] = {{"start_s", static_cast<double>(TrackingStart(test)) * dt},
+                               {"max_utilization", mx},
+                               {"fraction_above_0p5", n5 / n},
+                               {"fraction_above_0p75", n75 / n},
+                               {"fraction_above_limit", nl / n},
+                               {"within_limit", mx <= c.envelope_limit}};
+  }
   // Tracking over the γ = 1 part (or the whole run when γ = 1 was never reached).
   const std::size_t i0 = TrackingStart(test);
   auto z = Tail(rec, "z", i0), x = Tail(rec, "x", i0);
@@ -514,7 +500,9 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
   // The Eq. (20) scan.
   CompensatorScan scan;
   if (c.scan_enabled && stop.reason != "signal") {
+    auto ta = std::chrono::steady_clock::now();
     scan = ScanCompensator(c, nominal, o.stop_flag);
+    t_scan = since(ta);
     nlohmann::json pts = nlohmann::json::array();
     for (const auto& p : scan.points)
       pts.push_back({{"a_1_s", p.a}, {"b_1_s", p.b}, {"extra_delay_ms", p.extra_delay_s * 1e3},
@@ -531,12 +519,13 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
         sj["last_stable_residual_delay_ms"] =
             scan.points[static_cast<std::size_t>(scan.threshold - 1)].residual_delay_s * 1e3;
     }
-    sj["predicted_critical_delay_ms"] = nullptr;  // from stability_prediction once merged
+    sj["predicted_critical_delay_ms"] = std::isfinite(predicted_tau) ? nlohmann::json(predicted_tau * 1e3) : nlohmann::json(nullptr);
     sj["seed_000"] = {{"experimental_critical_delay_ms", 1.8}, {"predicted_critical_delay_ms", 0.75}};
     j["scan"] = sj;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  j["timing"] = {{"wall_s", wall}};
+  j["timing"] = {{"wall_s", wall}, {"identification_s", t_id}, {"prediction_s", t_pred}, {"test_s", t_test},
+                 {"scan_s", t_scan}};
   j["recording"] = {{"samples", rec.size()}, {"overflows", rec.overflows()}};
   res.exit_code = stop.reason == "completed" ? 0 : 3;
 

@@ -43,7 +43,8 @@ struct FirstOrderTs {
 
 struct IdentificationResult {
   bool skipped = false;
-  FirstOrderTs model;
+  FirstOrderTs model;                 // output-error fit
+  FirstOrderTs equation_error_model;  // the stage-1 least-squares estimate
   double r_squared = 0.0, rms_error_m = 0.0;
   double f0_hz = 0, f1_hz = 0, duration_s = 0, amplitude_m = 0;
 };

@@ -212,10 +212,16 @@ std::string FormatSummary(const nlohmann::json& j) {
     if (t.contains("delay_ms")) out += fmt::format(", delay {:.3f} ms", t["delay_ms"].get<double>());
     out += "\n";
     const auto& e = j["envelope"];
-    out += fmt::format("actuator utilization: max {:.2f}, above 0.5 {:.1f} %, above 0.75 {:.1f} % (limit {:.2f}: {})\n",
+    out += fmt::format("actuator utilization (whole run): max {:.2f}, above 0.5 {:.1f} %, above 0.75 {:.1f} % (limit {:.2f}: {})\n",
                        e["max_utilization"].get<double>(), 100 * e["fraction_above_0p5"].get<double>(),
                        100 * e["fraction_above_0p75"].get<double>(), e["limit"].get<double>(),
                        e["within_limit"].get<bool>() ? "within" : "EXCEEDED");
+    if (e.contains("window")) {
+      const auto& w = e["window"];
+      out += fmt::format("  from {:.2f} s: max {:.2f}, above 0.5 {:.1f} %, above 0.75 {:.1f} % ({})\n", w["start_s"].get<double>(),
+                         w["max_utilization"].get<double>(), 100 * w["fraction_above_0p5"].get<double>(),
+                         100 * w["fraction_above_0p75"].get<double>(), w["within_limit"].get<bool>() ? "within" : "EXCEEDED");
+    }
     const auto& p = j["peaks"];
     out += fmt::format("peaks: z {:.2f} mm, piston velocity {:.1f} mm/s, F_meas {:.2f} kN, F_num {:.2f} kN\n",
                        p["z_mm"].get<double>(), p["z_dot_mm_s"].get<double>(), p["F_meas_kN"].get<double>(),

@@ -20,6 +20,7 @@ struct RunOptions {
   bool csv = false;           // signals.csv
   bool reference = true;      // with a transfer system, also run setup=sim for J4–J9
   std::function<void(double fraction)> progress;  // called about 100 times per run
+  std::function<void(const std::string&)> message;  // one-line notes before/while running (may be empty)
   const std::atomic<const char*>* stop_flag = nullptr;  // non-null value stops the run (signal)
 };
 

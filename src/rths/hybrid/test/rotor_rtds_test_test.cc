@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "rths/actuators/first_order_delay_actuator.h"
+#include "rths/compensation/first_order_inverse.h"
 #include "rths/core/testing/limit_malloc.h"
 #include "rths/dampers/hydraulic_damper.h"
 #include "rths/dampers/linear_viscous.h"
@@ -15,18 +16,6 @@ namespace rths::hybrid {
 namespace {
 
 using structures::kBladeModes;
-
-// (s + a)/b fed with the target displacement and velocity (seed 000 Step 3).
-class InverseFirstOrder final : public compensation::Compensator {
- public:
-  InverseFirstOrder(double a, double b) : a_(a), b_(b) {}
-  std::string_view name() const override { return "inverse"; }
-  void Reset() override {}
-  double Command(const Motion& t, double, double) noexcept override { return (t.v + a_ * t.x) / b_; }
-
- private:
-  double a_, b_;
-};
 
 std::unique_ptr<dampers::Damper> Hydraulic() {
   return std::make_unique<dampers::HydraulicDamper>(
@@ -48,7 +37,7 @@ RotorRtdsParts Parts(double duration, double a, double b, double delay = 0.0) {
   p.numerical_damper = Piecewise();
   p.actuator = std::make_unique<actuators::FirstOrderDelayActuator>(
       actuators::FirstOrderDelayActuator::Params{1.0 / 169.3, delay}, 1e-3);
-  p.compensator = std::make_unique<InverseFirstOrder>(a, b);
+  p.compensator = std::make_unique<compensation::FirstOrderInverse>(identification::FirstOrderModel{b, a});
   p.lvdt = std::make_unique<actuators::DisplacementSensor>(actuators::SensorParams{5e-6, 16, 0.077, 2});
   actuators::LoadCellParams lc;
   lc.sensor = {20.0, 16, 100e3, 3};
