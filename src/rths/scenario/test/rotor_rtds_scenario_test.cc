@@ -1,0 +1,93 @@
+#include "rths/scenario/rotor_rtds.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "rths/scenario/rotor_stability.h"
+#include "rths/scenario/scenario.h"
+
+namespace rths::scenario {
+namespace {
+
+const std::string kScenario = std::string(RTHS_SOURCE_DIR) + "/scenarios/rotor_lag_damper_rtds.toml";
+
+// The committed scenario end to end (sweep shortened to 20 s, test to 12 s so that γ = 1 from
+// 11 s): the identified model equals the emulated rig's exact one, 1/τ/(s + 1/τ) with
+// τ = 1/169.3 s (first_order_delay, no delay) — the fit knows nothing of τ; the nominal inverse
+// keeps the loop stable and tracking; the prediction is printed into the summary.
+TEST(RotorRtdsScenario, CommittedScenarioIdentifiesTheRigAndRunsStable) {
+  auto s = LoadScenario(kScenario, {"identification.duration_s=20", "duration_s=12"});
+  ASSERT_TRUE(IsRotorRtds(s));
+  auto r = RunScenario(s, RunOptions{});
+  const auto& j = r.summary;
+  std::printf("%s", FormatSummary(j).c_str());
+  EXPECT_EQ(j["kind"], "rotor_rtds");
+  EXPECT_EQ(j["stop"]["reason"], "completed");
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NEAR(j["identification"]["pole_1_s"].get<double>(), 169.3, 0.01 * 169.3);
+  EXPECT_NEAR(j["identification"]["gain_1_s"].get<double>(), 169.3, 0.01 * 169.3);
+  EXPECT_GT(j["identification"]["r_squared"].get<double>(), 0.999);
+  // Lead of (s + p)/g at 3.5 Hz: atan(ω/p)/ω, 5.87 ms for p = 169.3 (seed 000 Sec. 4).
+  EXPECT_NEAR(j["compensator"]["phase_lead_ms_at_3p5hz"].get<double>(), 5.87, 0.03);
+  EXPECT_TRUE(j["tracking"]["gamma_1_window"].get<bool>());
+  EXPECT_LT(j["tracking"]["rms_error_mm"].get<double>(), 0.2);
+  EXPECT_NEAR(j["tracking"]["delay_ms"].get<double>(), -0.5, 0.1);  // the hold's dt/2 lead
+  ASSERT_TRUE(j["stability_prediction"].is_object());
+  EXPECT_TRUE(j["stability_prediction"]["critical_delay_s"].is_number());
+  EXPECT_GT(j["envelope"]["max_utilization"].get<double>(), 0.0);
+}
+
+// The Eq. (20) experiment on the representative blade: (s + 245)/(245 g/p) removes 1.80 ms of
+// the nominal lead at 3.5 Hz — in the seed the loop lost stability there; here the predicted
+// critical delay is two orders of magnitude larger (lag 1 with slope c1) and the loop stays
+// stable, reported as measured.
+TEST(RotorRtdsScenario, SeedReducedCompensatorRemovesOnePointEightMsAndStaysStable) {
+  auto s = LoadScenario(kScenario, {"identification.skip=true", "compensation.gain_1_s=169.3",
+                                    "compensation.pole_1_s=169.3", "duration_s=12"});
+  auto setup = ReadRotorRtds(s);
+  const FirstOrderTs nominal{169.3, 169.3};
+  setup.scan_poles = {245.0};
+  setup.scan_duration_s = 12.0;
+  auto scan = ScanCompensator(setup, nominal);
+  ASSERT_EQ(scan.points.size(), 1u);
+  const auto& p = scan.points[0];
+  EXPECT_NEAR(p.residual_delay_s * 1e3, 1.80, 0.01);
+  std::printf("(s + 245)/245: residual %.3f ms, %s at %.2f s, rms error %.3f mm\n", p.residual_delay_s * 1e3,
+              p.stop_reason.c_str(), p.stop_time_s, p.rms_error_m * 1e3);
+  EXPECT_EQ(p.stop_reason, "completed");
+  EXPECT_EQ(scan.threshold, -1);
+}
+
+// The scan against the prediction where the prediction is exact: a linear viscous specimen
+// (40 kN s/m, no relief valves) is exactly the linear delay system rths stability analyses.
+// Extra transfer-system delays of 0.8 τ_c and 1.3 τ_c: the first runs to the end, the second
+// trips the failsafe (growth to the response limit), so the threshold brackets τ_c.
+// Measured (30 s runs): τ_c = 322 ms predicted; 360 ms completes, 380 ms trips (the growth
+// rate just above τ_c is too slow to reach the limit within 30 s).
+TEST(RotorRtdsScenario, ScanThresholdBracketsThePredictedCriticalDelayForALinearSpecimen) {
+  const std::vector<std::string> lin = {
+      "damper.model=\"linear_viscous\"", "damper.c_N_s_per_m=40000.0", "numerical_damper.model=\"linear_viscous\"",
+      "numerical_damper.c_N_s_per_m=40000.0", "identification.skip=true", "compensation.gain_1_s=169.3",
+      "compensation.pole_1_s=169.3", "gamma.start_s=1.0", "gamma.ramp_s=2.0", "duration_s=30"};
+  auto s = LoadScenario(kScenario, lin);
+  const double tau_c = PredictRotorStability(s, false).critical_delay_s;
+  ASSERT_TRUE(std::isfinite(tau_c));
+  auto setup = ReadRotorRtds(s);
+  setup.scan_poles = {169.3};
+  setup.scan_extra_delays = {0.8 * tau_c, 1.3 * tau_c};
+  auto scan = ScanCompensator(setup, {169.3, 169.3});
+  ASSERT_EQ(scan.points.size(), 3u);
+  for (const auto& p : scan.points)
+    std::printf("extra %.1f ms: %s at %.2f s\n", p.extra_delay_s * 1e3, p.stop_reason.c_str(), p.stop_time_s);
+  EXPECT_EQ(scan.points[0].stop_reason, "completed");
+  EXPECT_EQ(scan.points[1].stop_reason, "completed");
+  EXPECT_EQ(scan.points[2].stop_reason.rfind("failsafe:", 0), 0u) << scan.points[2].stop_reason;
+  EXPECT_EQ(scan.threshold, 2);
+}
+
+}  // namespace
+}  // namespace rths::scenario
