@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "rths/actuators/rig_actuator.h"
+
 namespace rths::hybrid {
 
 using structures::kBladeModes;
@@ -16,6 +18,11 @@ RotorRtdsTest::RotorRtdsTest(RotorRtdsParts parts) : p_(std::move(parts)) {
   if (p_.specimen_substeps < 1 || p_.numerical_substeps < 1)
     throw std::invalid_argument("RotorRtdsTest: substeps < 1");
   if (p_.steps < 1) throw std::invalid_argument("RotorRtdsTest: steps < 1");
+  if (p_.specimen_in_actuator) {
+    auto* rig = dynamic_cast<actuators::RigActuator*>(p_.actuator.get());
+    if (!rig) throw std::invalid_argument("RotorRtdsTest: specimen_in_actuator needs a RigActuator");
+    rig->AttachSpecimen(p_.specimen.get());
+  }
   failsafe_ = Failsafe(p_.failsafe, p_.time.dt());
 
   // Channels (names and units are the signals.h5 contract read by rths plot).
@@ -50,7 +57,7 @@ void RotorRtdsTest::Reset() {
   rec_.Clear();
   failsafe_.Reset();
   env_ = {};
-  env_.limit = p_.envelope_limit;
+  env_.limit = p_.envelope.limit;
   p_.specimen->Reset();
   p_.numerical_damper->Reset();
   if (p_.actuator) p_.actuator->Reset();
@@ -122,8 +129,11 @@ bool RotorRtdsTest::Step() noexcept {
     achieved = target_;
   }
 
-  // 5. Specimen.
-  {
+  // 5. Specimen (unless the rig co-simulated it in step 4).
+  if (p_.specimen_in_actuator) {
+    f_spec_ = p_.specimen->force();
+    specimen_motion_ = achieved;
+  } else {
     const int n = p_.specimen_substeps;
     Motion m0 = specimen_motion_;
     for (int j = 1; j <= n; ++j) {

@@ -17,15 +17,18 @@
 //      advances one step loaded by the true specimen force F_s,k and gives the piston motion
 //      x, ẋ, ẍ at t_{k+1}. With direct coupling (no actuator: an ideal transfer system) x = z;
 //   5. specimen: the damper integrates `specimen_substeps` substeps with the achieved motion
-//      interpolated (Damper::Advance) and gives the true force F_s,k+1;
-//   6. instrumentation: LVDT x_m = x + noise; load cell F_m = F_s + m_yoke ẍ + noise minus its
-//      inertia compensation (seed 000 Eq. 16; actuators/sensors.h LoadCell);
+//      interpolated (Damper::Advance) and gives the true force F_s,k+1 — or, when the actuator
+//      co-simulates it (specimen_in_actuator: actuators::RigActuator::AttachSpecimen, the force
+//      exchanged at the rig's substep rate), the rig has already advanced it in step 4;
+//   6. instrumentation: LVDT x_m = x + noise; load cell F_m = F_s + m_yoke ẍ + noise − k_lc a_lc
+//      (seed 000 Eq. 16, the Dynacell's inertia compensation, actuators/inertia_compensation.h);
 //   7. γ blend: γ(t) = 0 for t < t_γ, (t − t_γ)/T_γ over the ramp, 1 after (GammaRamp), and
 //        F_fb,k+1 = (1 − γ) F_num,k+1 + γ F_m,k+1,
 //      held over the next step (fully numerical at γ = 0, fully physical at γ = 1);
 //   8. capacity utilization of the actuator against its envelope (seed 000 Fig. 9) from F_m and
-//      ẋ: U = |F|/F_max + (ẋ/v_max)², the valve-limited parabola F = F_max (1 − (v/v_max)²) being
-//      U = 1; the maximum and the fractions of steps above 0.5 and 0.75 are kept;
+//      ẋ: U = |F|/F_max + (ẋ/v_max)² (actuators/performance_envelope.h: the valve-limited parabola
+//      F = F_max (1 − (v/v_max)²) is U = 1); the maximum and the fractions of steps above 0.5,
+//      0.75 and the limit are kept;
 //   9. failsafe (hybrid/failsafe.h, seed 000 Fig. 13): stroke, velocity and force limits on x_m,
 //      ẋ, F_m; the response limit and response growth on |z|; growth of the interface error
 //      z − x_m; then sample k+1 is recorded. A trip stops the test and records when and why.
@@ -40,6 +43,8 @@
 #include <string_view>
 
 #include "rths/actuators/actuator.h"
+#include "rths/actuators/inertia_compensation.h"
+#include "rths/actuators/performance_envelope.h"
 #include "rths/actuators/sensors.h"
 #include "rths/compensation/compensator.h"
 #include "rths/core/recording.h"
@@ -66,18 +71,6 @@ struct GammaRamp {
   double full_s() const noexcept { return start_s + (ramp_s > 0 ? ramp_s : 0.0); }
 };
 
-// Valve-limited actuator envelope (seed 000 Fig. 9): the boundary F = F_max (1 − (v/v_max)²)
-// — full force at rest, none at the no-load velocity. Utilization U = |F|/F_max + (v/v_max)²:
-// U = 1 on the boundary, U < 1 inside; the seed keeps the test below about 0.75.
-struct RtdsEnvelope {
-  double force_N = 50e3;
-  double velocity_mps = 0.5;
-  double Utilization(double f, double v) const noexcept {
-    const double r = v / velocity_mps;
-    return std::abs(f) / force_N + r * r;
-  }
-};
-
 struct EnvelopeStats {
   double max_utilization = 0.0;
   Tick steps = 0, above_0p5 = 0, above_0p75 = 0, above_limit = 0;
@@ -95,12 +88,14 @@ struct RotorRtdsParts {
   std::unique_ptr<dampers::Damper> numerical_damper;  // required: the γ-compensator's model
   int numerical_substeps = 1;
   std::unique_ptr<actuators::Actuator> actuator;          // null: direct coupling (x = z)
+  // The actuator advances the specimen itself (must be an actuators::RigActuator; the test
+  // attaches the specimen to it).
+  bool specimen_in_actuator = false;
   std::unique_ptr<compensation::Compensator> compensator;  // null: command = z
   std::unique_ptr<actuators::DisplacementSensor> lvdt;    // null: ideal
-  std::unique_ptr<actuators::LoadCell> load_cell;         // null: ideal (F_m = F_s)
+  std::unique_ptr<actuators::InertiaCompensatedLoadCell> load_cell;  // null: ideal (F_m = F_s)
   GammaRamp gamma;
-  RtdsEnvelope envelope;
-  double envelope_limit = 0.75;
+  actuators::PerformanceEnvelope envelope;  // its limit is the one counted
   TimeBase time{1000.0};
   Tick steps = 0;
   FailsafeConfig failsafe;

@@ -150,12 +150,44 @@ RotorRtdsSetup ReadRotorRtds(const Scenario& scen) {
   r.Accept("stability");  // read by the stability prediction (scenario/rotor_stability.h)
 
   auto act = r.Sub("actuator");
-  c.actuator_model = act.String("model", "first_order_delay", {"first_order_delay", "none"});
-  c.actuator_tau_s = act.Number("tau_ms", 1e3 / 169.3, 1e-3, 1e4) * 1e-3;
-  c.actuator_delay_s = act.Number("delay_ms", 0.0, 0.0, 1e4) * 1e-3;
+  c.actuator_model = act.String("model", "rig", {"rig", "first_order_delay", "none"});
   c.stroke_m = act.Number("stroke_mm", 70.0, 1e-3, 1e5) * kMm;
   c.force_N = act.Number("force_kN", 50.0, 1e-3, 1e6) * kKN;
   c.velocity_mps = act.Number("velocity_mm_s", 500.0, 1e-3, 1e6) * kMm;
+  // model = "first_order_delay": G(s) = e^{-s d}/(τ s + 1).
+  c.actuator_tau_s = act.Number("tau_ms", 1e3 / 169.3, 1e-3, 1e4) * 1e-3;
+  c.actuator_delay_s = act.Number("delay_ms", 0.0, 0.0, 1e4) * 1e-3;
+  // model = "rig": the Instron rig (actuators/rig_actuator.h), keys in the units of their names;
+  // the rating (force_kN, velocity_mm_s) sets the piston area and valve flow.
+  auto& g = c.rig;
+  g = actuators::InstronRigParams();
+  g.SetRating(c.force_N, c.velocity_mps);
+  g.stroke_m = c.stroke_m;
+  g.p_gain_db = act.Number("p_db", g.p_gain_db, -100.0, 200.0);
+  g.i_gain_per_s = act.Number("i_per_s", g.i_gain_per_s, 0.0, 1e4);
+  g.d_time_s = act.Number("d_ms", g.d_time_s * 1e3, 0.0, 1e3) * 1e-3;
+  g.full_scale_m = act.Number("full_scale_mm", g.full_scale_m / kMm, 1e-3, 1e5) * kMm;
+  g.valves = static_cast<int>(act.Integer("valves", g.valves, 1, 16));
+  if (act.Has("valve_flow_lpm")) g.valve_flow_m3s = act.Number("valve_flow_lpm", 0.0, 1e-6, 1e6) / 6e4;
+  g.valve_time_constant_s = act.Number("valve_time_constant_ms", g.valve_time_constant_s * 1e3, 1e-3, 1e3) * 1e-3;
+  if (act.Has("supply_bar")) {
+    g.supply_pressure_pa = act.Number("supply_bar", 0.0, 1e-3, 1e4) * 1e5;
+    g.SetRating(c.force_N, c.velocity_mps);  // the rating keeps A P_s and Q_max / A
+  }
+  g.leakage_m3_per_s_pa = act.Number("leakage_m3_per_s_pa", g.leakage_m3_per_s_pa, 0.0, 1e-6);
+  if (act.Has("area_cm2")) g.area_m2 = act.Number("area_cm2", 0.0, 1e-3, 1e5) * 1e-4;
+  g.oil_volume_m3 = act.Number("oil_volume_l", g.oil_volume_m3 * 1e3, 1e-3, 1e4) * 1e-3;
+  g.bulk_modulus_pa = act.Number("bulk_modulus_MPa", g.bulk_modulus_pa * 1e-6, 1.0, 1e5) * 1e6;
+  g.piston_mass_kg = act.Number("piston_mass_kg", g.piston_mass_kg, 1e-3, 1e5);
+  g.yoke_mass_kg = act.Number("yoke_mass_kg", g.yoke_mass_kg, 0.0, 1e5);
+  g.viscous_friction = act.Number("viscous_friction_N_s_per_m", g.viscous_friction, 0.0, 1e9);
+  g.coulomb_friction_n = act.Number("coulomb_friction_N", g.coulomb_friction_n, 0.0, 1e7);
+  g.breakaway_friction_n = act.Number("breakaway_friction_N", g.breakaway_friction_n, 0.0, 1e7);
+  g.stribeck_velocity = act.Number("stribeck_velocity_mm_s", g.stribeck_velocity / kMm, 1e-6, 1e5) * kMm;
+  g.specimen_damping = act.Number("specimen_damping_N_s_per_m", g.specimen_damping, 0.0, 1e10);
+  g.max_substep = act.Number("max_substep_s", g.max_substep, 1e-7, 1e-2);
+  c.rig_cosimulate = act.Bool("cosimulate_specimen", true);
+  if (c.actuator_model == "rig") g.Validate(s.path, "actuator");
   act.CheckUnknown();
 
   auto id = r.Sub("identification");
@@ -180,19 +212,39 @@ RotorRtdsSetup ReadRotorRtds(const Scenario& scen) {
       c.actuator_model != "none")
     comp.Fail("pole_1_s", "identification.skip = true needs both gain_1_s and pole_1_s");
 
-  auto g = r.Sub("gamma");
-  c.gamma.start_s = g.Number("start_s", 3.0, 0.0, 1e6);
-  c.gamma.ramp_s = g.Number("ramp_s", 5.0, 0.0, 1e6);
-  g.CheckUnknown();
+  auto gm = r.Sub("gamma");
+  c.gamma.start_s = gm.Number("start_s", 3.0, 0.0, 1e6);
+  c.gamma.ramp_s = gm.Number("ramp_s", 5.0, 0.0, 1e6);
+  gm.CheckUnknown();
 
   auto lc = r.Sub("load_cell");
-  c.load_cell.compensate_inertia = lc.Bool("inertia_compensation", true);
-  c.load_cell.rod_mass = lc.Number("yoke_mass_kg", 6.0, 0.0, 1e4);
-  c.load_cell.sensor.noise_sigma = lc.Number("noise_kN", 0.02, 0.0, 1e4) * kKN;
-  c.load_cell.sensor.adc_bits = static_cast<int>(lc.Integer("bits", 16, 0, 32));
-  c.load_cell.sensor.adc_range = lc.Number("range_kN", 100.0, 1e-3, 1e6) * kKN;  // ±100 kN Dynacell
-  c.load_cell.sensor.seed = static_cast<std::uint64_t>(lc.Integer("seed", 3, 0, std::numeric_limits<std::int64_t>::max()));
+  auto& L = c.load_cell;
+  L.compensate = lc.Bool("inertia_compensation", true);
+  // The yoke is the rig's (the first_order_delay stand-in has no mass: the key sets it there).
+  L.yoke_mass = lc.Number("yoke_mass_kg", c.actuator_model == "rig" ? c.rig.yoke_mass_kg : 6.0, 0.0, 1e4);
+  if (c.actuator_model == "rig" && lc.Has("yoke_mass_kg") && L.yoke_mass != c.rig.yoke_mass_kg)
+    lc.Fail("yoke_mass_kg", fmt::format("differs from actuator.yoke_mass_kg = {} (the rig's yoke is the one weighed)", c.rig.yoke_mass_kg));
+  auto klc = lc.OptionalNumber("k_lc_kg", 0.0, 1e4);
+  c.load_cell_autotune = !klc.has_value();
+  L.k_lc = klc.value_or(L.yoke_mass);
+  L.force_sensor.noise_sigma = lc.Number("noise_kN", 0.02, 0.0, 1e4) * kKN;
+  L.force_sensor.adc_bits = static_cast<int>(lc.Integer("bits", 16, 0, 32));
+  L.force_sensor.adc_range = lc.Number("range_kN", 100.0, 1e-3, 1e6) * kKN;  // the ±100 kN Dynacell
+  L.force_sensor.seed = static_cast<std::uint64_t>(lc.Integer("seed", 3, 0, std::numeric_limits<std::int64_t>::max()));
+  L.accelerometer.noise_sigma = lc.Number("accelerometer_noise_m_s2", 0.05, 0.0, 1e4);
+  L.accelerometer.seed = L.force_sensor.seed + 1;
+  L.Validate(s.path, "load_cell");
   lc.CheckUnknown();
+  if (c.load_cell_autotune) {
+    // The Dynacell's auto-tuning on a specimen-free run: a 20 Hz, ±2 mm sine of the piston
+    // (32 m/s² peak against the accelerometer noise) for 1 s; least squares (inertia_compensation.h).
+    actuators::InertiaCompensatedLoadCell cell(L);
+    std::vector<double> acc(static_cast<std::size_t>(c.rate_hz));
+    const double w = 2 * M_PI * 20.0;
+    for (std::size_t k = 0; k < acc.size(); ++k) acc[k] = -2e-3 * w * w * std::sin(w * k / c.rate_hz);
+    L.k_lc = cell.AutoTune(acc);
+  }
+  c.load_cell_k_lc = L.k_lc;
   auto lv = r.Sub("lvdt");
   c.lvdt.noise_sigma = lv.Number("noise_mm", 0.005, 0.0, 1e3) * kMm;
   c.lvdt.adc_bits = static_cast<int>(lv.Integer("bits", 16, 0, 32));
@@ -203,7 +255,7 @@ RotorRtdsSetup ReadRotorRtds(const Scenario& scen) {
   auto env = r.Sub("envelope");
   c.envelope.force_N = env.Number("force_kN", c.force_N / kKN, 1e-3, 1e6) * kKN;
   c.envelope.velocity_mps = env.Number("velocity_mm_s", c.velocity_mps / kMm, 1e-3, 1e6) * kMm;
-  c.envelope_limit = env.Number("limit", 0.75, 1e-3, 10.0);
+  c.envelope.limit = env.Number("limit", 0.75, 1e-3, 10.0);
   env.CheckUnknown();
 
   auto fsr = r.Sub("failsafe");
@@ -252,19 +304,23 @@ hybrid::RotorRtdsParts RotorRtdsSetup::MakeParts(double a, double b, double extr
   p.steps = p.time.StepsIn(duration.value_or(duration_s));
   if (p.steps < 1) throw ConfigError::At(scenario.path, "duration_s", fmt::format("{}", duration.value_or(duration_s)), "gives no step at this rate");
   if (actuator_model != "none") {
-    p.actuator = std::make_unique<actuators::FirstOrderDelayActuator>(
-        actuators::FirstOrderDelayActuator::Params{actuator_tau_s, actuator_delay_s}, p.time.dt());
+    if (actuator_model == "rig") {
+      p.actuator = actuators::MakeRigActuator(rig, p.time.dt());
+      p.specimen_in_actuator = rig_cosimulate;
+    } else {
+      p.actuator = std::make_unique<actuators::FirstOrderDelayActuator>(
+          actuators::FirstOrderDelayActuator::Params{actuator_tau_s, actuator_delay_s}, p.time.dt());
+    }
     std::unique_ptr<compensation::Compensator> comp;
     if (a > 0) comp = std::make_unique<compensation::FirstOrderInverse>(identification::FirstOrderModel{b, a});
     if (extra_delay_s > 0)
       comp = std::make_unique<DelayedCommand>(std::move(comp), extra_delay_s, p.time.dt());
     p.compensator = std::move(comp);
     p.lvdt = std::make_unique<actuators::DisplacementSensor>(lvdt);
-    p.load_cell = std::make_unique<actuators::LoadCell>(load_cell);
+    p.load_cell = std::make_unique<actuators::InertiaCompensatedLoadCell>(load_cell);
   }
   p.gamma = gamma;
   p.envelope = envelope;
-  p.envelope_limit = envelope_limit;
   p.failsafe = failsafe;
   return p;
 }
@@ -362,6 +418,7 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
                            {"sweep", {{"f0_hz", id.f0_hz}, {"f1_hz", id.f1_hz}, {"duration_s", id.duration_s},
                                       {"amplitude_mm", id.amplitude_m / kMm}}},
                            {"seed_000_eq17", {{"gain_1_s", 166.5}, {"pole_1_s", 169.3}}}};
+    j["identification"]["phase_lead_ms_at_3p5hz_of_inverse"] = CompensatorLead(id.model.pole, id.model.gain) * 1e3;
   } else {
     j["identification"] = {{"skipped", true}};
   }
@@ -427,6 +484,9 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
                {"numerical_damper", c.numerical_model},
                {"numerical_substeps", c.numerical_substeps},
                {"actuator", c.actuator_model},
+               {"specimen_cosimulated_by_rig", test.parts().specimen_in_actuator},
+               {"load_cell", {{"inertia_compensation", c.load_cell.compensate}, {"yoke_mass_kg", c.load_cell.yoke_mass},
+                              {"k_lc_kg", c.load_cell_k_lc}, {"k_lc_auto_tuned", c.load_cell_autotune}}},
                {"reference_length_mm", test.reference_length() / kMm}};
   j["stop"] = {{"reason", std::string(stop.reason)}, {"time_s", stop.time_s}};
   j["gamma"] = {{"start_s", c.gamma.start_s}, {"ramp_s", c.gamma.ramp_s}, {"full_s", c.gamma.full_s()},
@@ -434,12 +494,12 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
   const auto& es = test.envelope_stats();
   j["envelope"] = {{"force_kN", c.envelope.force_N / kKN},
                    {"velocity_mm_s", c.envelope.velocity_mps / kMm},
-                   {"limit", c.envelope_limit},
+                   {"limit", c.envelope.limit},
                    {"max_utilization", es.max_utilization},
                    {"fraction_above_0p5", es.fraction_above_0p5()},
                    {"fraction_above_0p75", es.fraction_above_0p75()},
                    {"fraction_above_limit", es.fraction_above_limit()},
-                   {"within_limit", es.max_utilization <= c.envelope_limit}};
+                   {"within_limit", es.max_utilization <= c.envelope.limit}};
   {
     // The same over the tracking window (γ = 1 when reached: the seed's Fig. 9 data).
     auto u = Tail(rec, "utilization", TrackingStart(test));
@@ -449,7 +509,7 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
       mx = std::max(mx, e);
       n5 += e > 0.5;
       n75 += e > 0.75;
-      nl += e > c.envelope_limit;
+      nl += e > c.envelope.limit;
     }
     const double n = u.empty() ? 1.0 : static_cast<double>(u.size());
     j["envelope"]["window"] = {{"start_s", static_cast<double>(TrackingStart(test)) * dt},
@@ -457,7 +517,7 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
                                {"fraction_above_0p5", n5 / n},
                                {"fraction_above_0p75", n75 / n},
                                {"fraction_above_limit", nl / n},
-                               {"within_limit", mx <= c.envelope_limit}};
+                               {"within_limit", mx <= c.envelope.limit}};
   }
   // Tracking over the γ = 1 part (or the whole run when γ = 1 was never reached).
   const std::size_t i0 = TrackingStart(test);

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "rths/actuators/rig_actuator.h"
 #include "rths/hybrid/rotor_rtds_test.h"
 #include "rths/scenario/blade_config.h"
 #include "rths/scenario/run.h"
@@ -57,8 +58,10 @@ struct RotorRtdsSetup {
   double rate_hz = 1000.0, duration_s = 20.0;
   std::string specimen_model, numerical_model;
   int specimen_substeps = 1, numerical_substeps = 1;
-  std::string actuator_model;  // "first_order_delay" | "none"
-  double actuator_tau_s = 1.0 / 169.3, actuator_delay_s = 0.0;
+  std::string actuator_model;  // "rig" | "first_order_delay" | "none"
+  actuators::RigActuatorParams rig;  // model = "rig" (actuators/rig_actuator.h)
+  bool rig_cosimulate = true;        // the rig advances the specimen at its substep rate
+  double actuator_tau_s = 1.0 / 169.3, actuator_delay_s = 0.0;  // model = "first_order_delay"
   double stroke_m = 0.07, force_N = 50e3, velocity_mps = 0.5;
   // identification
   bool identification_skip = false;
@@ -68,10 +71,11 @@ struct RotorRtdsSetup {
   std::optional<double> comp_gain, comp_pole;
   // instrumentation
   actuators::SensorParams lvdt;
-  actuators::LoadCellParams load_cell;
+  actuators::InertiaCompensationParams load_cell;
+  bool load_cell_autotune = true;  // k_lc from a specimen-free run (else given)
+  double load_cell_k_lc = 0.0;     // the k_lc used (tuned or given), kg
   hybrid::GammaRamp gamma;
-  hybrid::RtdsEnvelope envelope;
-  double envelope_limit = 0.75;
+  actuators::PerformanceEnvelope envelope;
   hybrid::FailsafeConfig failsafe;
   // scan
   bool scan_enabled = false;

@@ -39,11 +39,10 @@ RotorRtdsParts Parts(double duration, double a, double b, double delay = 0.0) {
       actuators::FirstOrderDelayActuator::Params{1.0 / 169.3, delay}, 1e-3);
   p.compensator = std::make_unique<compensation::FirstOrderInverse>(identification::FirstOrderModel{b, a});
   p.lvdt = std::make_unique<actuators::DisplacementSensor>(actuators::SensorParams{5e-6, 16, 0.077, 2});
-  actuators::LoadCellParams lc;
-  lc.sensor = {20.0, 16, 100e3, 3};
-  lc.rod_mass = 6.0;
-  lc.compensate_inertia = true;
-  p.load_cell = std::make_unique<actuators::LoadCell>(lc);
+  actuators::InertiaCompensationParams lc;
+  lc.force_sensor = {20.0, 16, 100e3, 3};
+  lc.accelerometer = {0.05, 0, 0.0, 4};
+  p.load_cell = std::make_unique<actuators::InertiaCompensatedLoadCell>(lc);
   p.time = TimeBase(1000.0);
   p.steps = p.time.StepsIn(duration);
   p.gamma = {2.0, 2.0};
@@ -269,7 +268,7 @@ TEST(RotorRtds, GammaRampAndEnvelope) {
   EXPECT_EQ(g.Value(8.0), 1.0);
   EXPECT_EQ(g.Value(100.0), 1.0);
   EXPECT_EQ((GammaRamp{0.0, 0.0}).Value(0.0), 1.0);
-  RtdsEnvelope e;
+  actuators::PerformanceEnvelope e;
   EXPECT_DOUBLE_EQ(e.Utilization(50e3, 0.0), 1.0);
   EXPECT_DOUBLE_EQ(e.Utilization(0.0, -0.5), 1.0);
   EXPECT_DOUBLE_EQ(e.Utilization(-25e3, 0.25), 0.75);

@@ -15,12 +15,12 @@ namespace {
 
 const std::string kScenario = std::string(RTHS_SOURCE_DIR) + "/scenarios/rotor_lag_damper_rtds.toml";
 
-// The committed scenario end to end (sweep shortened to 20 s, test to 12 s so that γ = 1 from
-// 11 s): the identified model equals the emulated rig's exact one, 1/τ/(s + 1/τ) with
-// τ = 1/169.3 s (first_order_delay, no delay) — the fit knows nothing of τ; the nominal inverse
-// keeps the loop stable and tracking; the prediction is printed into the summary.
-TEST(RotorRtdsScenario, CommittedScenarioIdentifiesTheRigAndRunsStable) {
-  auto s = LoadScenario(kScenario, {"identification.duration_s=20", "duration_s=12"});
+// The committed scenario with the first-order stand-in rig (sweep shortened to 20 s, test to
+// 12 s so that γ = 1 from 11 s): the identified model equals the rig's exact one, 1/τ/(s + 1/τ)
+// with τ = 1/169.3 s (first_order_delay, no delay) — the fit knows nothing of τ; the nominal
+// inverse keeps the loop stable and tracking; the prediction is in the summary.
+TEST(RotorRtdsScenario, IdentifiesAFirstOrderRigExactlyAndRunsStable) {
+  auto s = LoadScenario(kScenario, {"actuator.model=\"first_order_delay\"", "identification.duration_s=20", "duration_s=12"});
   ASSERT_TRUE(IsRotorRtds(s));
   auto r = RunScenario(s, RunOptions{});
   const auto& j = r.summary;
@@ -41,12 +41,32 @@ TEST(RotorRtdsScenario, CommittedScenarioIdentifiesTheRigAndRunsStable) {
   EXPECT_GT(j["envelope"]["max_utilization"].get<double>(), 0.0);
 }
 
+// The committed scenario as it is (the Instron rig of actuators/rig_actuator.h, the specimen
+// co-simulated by the rig), sweep shortened to 20 s: a first-order model fits the rig's sweep
+// well (R² > 0.99), and with its inverse the loop runs stable through γ = 1 with sub-millimetre
+// tracking. Measured (60 s sweep): G_n = 111.3/(s + 106.3), R² = 0.9989, rms(z − x) 0.27 mm.
+TEST(RotorRtdsScenario, CommittedScenarioOnTheInstronRigRunsStable) {
+  auto s = LoadScenario(kScenario, {"identification.duration_s=20", "duration_s=12"});
+  auto r = RunScenario(s, RunOptions{});
+  const auto& j = r.summary;
+  std::printf("%s", FormatSummary(j).c_str());
+  EXPECT_EQ(j["test"]["actuator"], "rig");
+  EXPECT_EQ(j["stop"]["reason"], "completed");
+  EXPECT_GT(j["identification"]["r_squared"].get<double>(), 0.99);
+  EXPECT_GT(j["identification"]["pole_1_s"].get<double>(), 30.0);
+  EXPECT_LT(j["identification"]["pole_1_s"].get<double>(), 500.0);
+  EXPECT_LT(j["tracking"]["rms_error_mm"].get<double>(), 0.5);
+  // Auto-tuned to the 6 kg yoke: 20 N load-cell noise over 1000 samples of a 22.6 m/s² rms
+  // acceleration gives a standard error of 20/(sqrt(1000) 22.6) = 0.028 kg (measured 6.018 kg).
+  EXPECT_NEAR(j["test"]["load_cell"]["k_lc_kg"].get<double>(), 6.0, 0.1);
+}
+
 // The Eq. (20) experiment on the representative blade: (s + 245)/(245 g/p) removes 1.80 ms of
 // the nominal lead at 3.5 Hz — in the seed the loop lost stability there; here the predicted
 // critical delay is two orders of magnitude larger (lag 1 with slope c1) and the loop stays
 // stable, reported as measured.
 TEST(RotorRtdsScenario, SeedReducedCompensatorRemovesOnePointEightMsAndStaysStable) {
-  auto s = LoadScenario(kScenario, {"identification.skip=true", "compensation.gain_1_s=169.3",
+  auto s = LoadScenario(kScenario, {"actuator.model=\"first_order_delay\"", "identification.skip=true", "compensation.gain_1_s=169.3",
                                     "compensation.pole_1_s=169.3", "duration_s=12"});
   auto setup = ReadRotorRtds(s);
   const FirstOrderTs nominal{169.3, 169.3};
@@ -70,7 +90,7 @@ TEST(RotorRtdsScenario, SeedReducedCompensatorRemovesOnePointEightMsAndStaysStab
 // rate just above τ_c is too slow to reach the limit within 30 s).
 TEST(RotorRtdsScenario, ScanThresholdBracketsThePredictedCriticalDelayForALinearSpecimen) {
   const std::vector<std::string> lin = {
-      "damper.model=\"linear_viscous\"", "damper.c_N_s_per_m=40000.0", "numerical_damper.model=\"linear_viscous\"",
+      "actuator.model=\"first_order_delay\"", "damper.model=\"linear_viscous\"", "damper.c_N_s_per_m=40000.0", "numerical_damper.model=\"linear_viscous\"",
       "numerical_damper.c_N_s_per_m=40000.0", "identification.skip=true", "compensation.gain_1_s=169.3",
       "compensation.pole_1_s=169.3", "gamma.start_s=1.0", "gamma.ramp_s=2.0", "duration_s=30"};
   auto s = LoadScenario(kScenario, lin);
