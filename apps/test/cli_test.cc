@@ -287,3 +287,28 @@ TEST(CliBadInput, StabilityOfAScenarioWithABadBladeFile) {
 }
 
 }  // namespace
+
+// kind = "rotor_rtds" (scenarios/rotor_lag_damper_rtds.toml): bad inputs are rejected before
+// any sweep or test runs.
+const std::string kRtds = std::string(RTHS_SOURCE_DIR) + "/scenarios/rotor_lag_damper_rtds.toml";
+
+TEST(CliBadInput, RotorRtdsUnknownKey) {
+  ExpectBadInput(RunRths("run " + kRtds + " --set gamma.ramp_time=5"),
+                 {"rotor_lag_damper_rtds.toml", "'gamma.ramp_time'", "unknown key", "ramp_s"});
+}
+TEST(CliBadInput, RotorRtdsOutOfRangeValue) {
+  ExpectBadInput(RunRths("run " + kRtds + " --set identification.f1_hz=600"),
+                 {"rotor_lag_damper_rtds.toml", "'identification.f1_hz'", "600", "Nyquist"});
+  ExpectBadInput(RunRths("run " + kRtds + " --set envelope.limit=-0.5"),
+                 {"'envelope.limit'", "-0.5", "out of range"});
+  ExpectBadInput(RunRths("run " + kRtds + " --set actuator.model=moog"),
+                 {"'actuator.model'", "\"moog\"", "rig"});
+}
+TEST(CliBadInput, RotorRtdsMissingBladeFile) {
+  ExpectBadInput(RunRths("run " + kRtds + " --set blade.file='\"no_such_blade.toml\"'"),
+                 {"rotor_lag_damper_rtds.toml", "'blade.file'", "no_such_blade.toml", "not found"});
+}
+TEST(CliBadInput, RotorRtdsGainWithoutPole) {
+  ExpectBadInput(RunRths("run " + kRtds + " --set compensation.gain_1_s=166.5"),
+                 {"'compensation.gain_1_s'", "166.5", "pole_1_s"});
+}
