@@ -28,6 +28,21 @@ Figures (each written only when its channels exist):
 * ``synchronization.png``: the synchronization subspace, measured ``xm`` against desired ``xd``
   [mm] with the 45-degree line and the least-squares line, and the interface time histories.
 
+Rotor RTDS runs (summary ``kind = "rotor_rtds"``, or the channels ``z``, ``x``, ``gamma``; the
+other channels ``z_dot``, ``x_true``, ``v``, ``command``, ``F_num``, ``F_meas``, ``F_specimen``,
+``F_fb``, ``utilization``, ``psi``, ``phi1..phi8``):
+
+* ``rtds_time_histories.png``: z and x over the run with γ, and a γ = 0 and a γ = 1 window (the
+  last second before the γ ramp and the last second at γ = 1, seed 000 Fig. 7(a1), (b1));
+* ``rtds_synchronization.png``: z against x in the two windows with the ideal line (Fig. 7(a2), (b2));
+* ``rtds_force_velocity.png``: F_num and F_meas in time and against the piston velocity, γ = 1
+  window (Fig. 8);
+* ``rtds_envelope.png``: measured force against actuator velocity over the last 5 s at γ = 1
+  with the envelope |F|/F_max + (v/v_max)^2 = 1 and the 0.75 and 0.5 curves (Fig. 9);
+* ``rtds_spectra.png``: amplitude spectra of z — for a run the failsafe stopped, its first 2 s at
+  γ = 1 (stable region) against the last 2 s before the trip (unstable region); for a completed
+  run, the γ = 0 and γ = 1 windows (Fig. 14).
+
 Errors in the input (missing or foreign signals.h5, unreadable summary.json) print one line
 naming the file on stderr and exit with status 2.
 """
@@ -310,10 +325,242 @@ def figure_synchronization(run: Run):
     return fig
 
 
+# --- rotor RTDS runs (kind = "rotor_rtds", seed 000 Sec. 3) ------------------------------------
+
+RTDS_CHANNELS = ("z", "x", "gamma")
+
+
+def is_rtds(run: Run) -> bool:
+    """A rotor_rtds run: by the summary's kind, else by its channels."""
+    kind = run.summary.get("kind") if run.summary else None
+    if kind is not None:
+        return kind == "rotor_rtds"
+    return run.has(*RTDS_CHANNELS)
+
+
+def rtds_windows(run: Run, length_s: float = 1.0) -> dict[str, np.ndarray]:
+    """Boolean masks of the γ = 0 window (the last `length_s` before the γ ramp starts, as seed
+    000 Fig. 7(a1)) and the γ = 1 window (the last `length_s` of the run at γ = 1, Fig. 7(b1));
+    a window is missing when the run never had that γ."""
+    g = run.signals["gamma"]
+    t = run.t
+    out = {}
+    zero = np.nonzero(g == 0.0)[0]
+    if zero.size:
+        # The contiguous γ = 0 stretch at the start.
+        end = zero[0]
+        while end + 1 < len(g) and g[end + 1] == 0.0:
+            end += 1
+        t1 = t[end]
+        out["gamma0"] = (t > t1 - length_s) & (t <= t1)
+    one = np.nonzero(g >= 1.0)[0]
+    if one.size:
+        t1 = t[one[-1]]
+        out["gamma1"] = (t > max(t1 - length_s, t[one[0]] - 1e-12)) & (t <= t1) & (g >= 1.0)
+    return out
+
+
+_WINDOW_LABEL = {"gamma0": "γ = 0 (numerical damper)", "gamma1": "γ = 1 (specimen)"}
+
+
+def figure_rtds_time_histories(run: Run):
+    if not (is_rtds(run) and run.has("z", "x", "gamma")):
+        return None
+    win = rtds_windows(run)
+    z, x = run.signals["z"] * MM, run.signals["x"] * MM
+    fig = plt.figure(figsize=(11, 7))
+    gs = fig.add_gridspec(2, 2, height_ratios=[1, 1])
+    ax = fig.add_subplot(gs[0, :])
+    ax.plot(run.t, z, color="k", lw=0.6, label="z (numerical model)")
+    ax.plot(run.t, x, color="0.6", lw=0.6, label="x (transfer system, LVDT)")
+    ax2 = ax.twinx()
+    ax2.plot(run.t, run.signals["gamma"], color="C3", lw=1.0, label="γ")
+    ax2.set_ylim(-0.05, 1.6)
+    ax2.set_ylabel("γ", color="C3")
+    for name, m in win.items():
+        if m.any():
+            ax.axvspan(run.t[m][0], run.t[m][-1], color="C0" if name == "gamma0" else "C2", alpha=0.12)
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("damper displacement [mm]")
+    ax.grid(True, lw=0.3)
+    ax.legend(loc="upper left", fontsize=7)
+    stop = run.summary.get("stop", {}) if run.summary else {}
+    if stop:
+        ax.set_title(f"stop: {stop.get('reason', '?')} at {stop.get('time_s', float('nan')):.2f} s", fontsize=9)
+    for col, name in enumerate(("gamma0", "gamma1")):
+        a = fig.add_subplot(gs[1, col])
+        m = win.get(name)
+        if m is None or not m.any():
+            a.text(0.5, 0.5, f"no {_WINDOW_LABEL[name]} window", ha="center", va="center", transform=a.transAxes)
+            a.set_axis_off()
+            continue
+        a.plot(run.t[m], z[m], color="k", lw=1.0, label="z")
+        a.plot(run.t[m], x[m], color="0.6", lw=1.0, ls="--", label="x")
+        a.set_title(_WINDOW_LABEL[name], fontsize=9)
+        a.set_xlabel("time [s]")
+        a.set_ylabel("displacement [mm]")
+        a.grid(True, lw=0.3)
+        a.legend(fontsize=7, loc="upper right")
+    fig.suptitle(_title(run, "rotor RTDS: z and x (seed 000 Fig. 7)"), fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def figure_rtds_synchronization(run: Run):
+    if not (is_rtds(run) and run.has("z", "x", "gamma")):
+        return None
+    win = rtds_windows(run)
+    z, x = run.signals["z"] * MM, run.signals["x"] * MM
+    fig, axes = plt.subplots(1, 2, figsize=(10, 5))
+    for a, name in zip(axes, ("gamma0", "gamma1")):
+        m = win.get(name)
+        if m is None or not m.any():
+            a.text(0.5, 0.5, f"no {_WINDOW_LABEL[name]} window", ha="center", va="center", transform=a.transAxes)
+            a.set_axis_off()
+            continue
+        lim = 1.05 * max(np.max(np.abs(z[m])), np.max(np.abs(x[m])), 1e-9)
+        a.plot([-lim, lim], [-lim, lim], color="k", lw=0.8, label="ideal z = x")
+        a.plot(z[m], x[m], color="0.5", lw=0.8, label="z vs x")
+        slope, _ = sync_fit(z[m], x[m])
+        rms = float(np.sqrt(np.mean((z[m] - x[m]) ** 2)))
+        a.set_title(f"{_WINDOW_LABEL[name]}: slope {slope:.4f}, rms(z − x) {rms:.3f} mm", fontsize=9)
+        a.set_xlabel("z, numerical model [mm]")
+        a.set_ylabel("x, transfer system [mm]")
+        a.set_aspect("equal")
+        a.grid(True, lw=0.3)
+        a.legend(fontsize=7, loc="upper left")
+    fig.suptitle(_title(run, "synchronization subspace (seed 000 Fig. 7(a2), (b2))"), fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def figure_rtds_force_velocity(run: Run):
+    if not (is_rtds(run) and run.has("F_num", "F_meas", "z_dot")):
+        return None
+    win = rtds_windows(run)
+    m = win.get("gamma1")
+    if m is None or not m.any():
+        m = np.ones_like(run.t, dtype=bool)
+        label = "whole run"
+    else:
+        label = _WINDOW_LABEL["gamma1"]
+    v_num = run.signals["z_dot"] * MM
+    v_meas = run.signals["v"] * MM if run.has("v") else v_num
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.8))
+    a1.plot(run.t[m], run.signals["F_num"][m] * KN, color="k", lw=1.0, label="F_num (idealized damper)")
+    a1.plot(run.t[m], run.signals["F_meas"][m] * KN, color="0.6", lw=1.0, label="F_meas (specimen)")
+    a1.set_xlabel("time [s]")
+    a1.set_ylabel("damper force [kN]")
+    a1.grid(True, lw=0.3)
+    a1.legend(fontsize=7)
+    a2.plot(v_num[m], run.signals["F_num"][m] * KN, color="k", lw=1.0, label="F_num vs ż")
+    a2.plot(v_meas[m], run.signals["F_meas"][m] * KN, color="0.6", lw=1.0, label="F_meas vs piston velocity")
+    a2.set_xlabel("piston velocity [mm/s]")
+    a2.set_ylabel("damper force [kN]")
+    a2.grid(True, lw=0.3)
+    a2.legend(fontsize=7)
+    fig.suptitle(_title(run, f"force feedback, {label} (seed 000 Fig. 8)"), fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def envelope_boundary(force_kn: float, velocity_mm_s: float, utilization: float = 1.0, n: int = 200):
+    """The curve U = |F|/F_max + (v/v_max)^2 = utilization: (v [mm/s], F [kN]) for F >= 0 and F <= 0."""
+    v = np.linspace(-1.0, 1.0, n) * velocity_mm_s * np.sqrt(utilization)
+    f = force_kn * (utilization - (v / velocity_mm_s) ** 2)
+    return v, f
+
+
+def figure_rtds_envelope(run: Run):
+    if not (is_rtds(run) and run.has("F_meas", "v")):
+        return None
+    env = run.summary.get("envelope", {}) if run.summary else {}
+    fmax = float(env.get("force_kN", 50.0))
+    vmax = float(env.get("velocity_mm_s", 500.0))
+    limit = float(env.get("limit", 0.75))
+    win = rtds_windows(run, length_s=5.0)  # seed 000 Fig. 9: 5 s of data
+    m = win.get("gamma1")
+    if m is None or not m.any():
+        m = np.ones_like(run.t, dtype=bool)
+    fig, ax = plt.subplots(figsize=(7, 5.5))
+    for u, style, lab in ((1.0, "-", "envelope U = 1"), (limit, "--", f"U = {limit:g}"), (0.5, ":", "U = 0.5")):
+        v, f = envelope_boundary(fmax, vmax, u)
+        ax.plot(v, f, color="k", ls=style, lw=1.0, label=lab)
+        ax.plot(v, -f, color="k", ls=style, lw=1.0)
+    ax.plot(run.signals["v"][m] * MM, run.signals["F_meas"][m] * KN, "x", color="0.55", ms=2, label="test data")
+    if run.has("utilization"):
+        ax.set_title(f"max utilization {np.max(run.signals['utilization'][m]):.2f} in the window", fontsize=9)
+    ax.set_xlabel("actuator velocity [mm/s]")
+    ax.set_ylabel("actuator force [kN]")
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize=7, loc="upper right")
+    fig.suptitle(_title(run, "capacity utilization (seed 000 Fig. 9)"), fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def amplitude_spectrum(x: np.ndarray, rate_hz: float) -> tuple[np.ndarray, np.ndarray]:
+    """One-sided amplitude spectrum, periodic Hann window (0.5 - 0.5 cos(2 pi n / N), as
+    analysis/spectrum.h), corrected by the coherent gain so an on-bin sine reads its amplitude;
+    mean removed."""
+    x = np.asarray(x, float) - np.mean(x)
+    w = 0.5 - 0.5 * np.cos(2 * np.pi * np.arange(len(x)) / len(x))
+    spec = np.abs(np.fft.rfft(x * w)) * 2.0 / np.sum(w)
+    return np.fft.rfftfreq(len(x), 1.0 / rate_hz), spec
+
+
+def spectrum_windows(run: Run, length_s: float = 2.0) -> list[tuple[str, np.ndarray]]:
+    """Fig. 14: an unstable run (stopped by the failsafe) gives its stable γ = 1 window before the
+    growth and the last window before the trip; a completed run gives γ = 0 and γ = 1 windows."""
+    t = run.t
+    stop = run.summary.get("stop", {}) if run.summary else {}
+    reason = str(stop.get("reason", "completed"))
+    win = rtds_windows(run, length_s)
+    if reason.startswith("failsafe") and len(t) > 2:
+        t1 = t[-1]
+        trip = (t > t1 - length_s) & (t <= t1)
+        g = run.signals["gamma"]
+        full = np.nonzero(g >= 1.0)[0]
+        start = t[full[0]] if full.size else t[0]
+        pre = (t >= start) & (t < min(start + length_s, t1 - length_s))
+        out = []
+        if pre.sum() > 16:
+            out.append(("stable region", pre))
+        out.append((f"unstable region before the trip ({reason})", trip))
+        return out
+    return [(_WINDOW_LABEL[k], m) for k, m in win.items() if m.sum() > 16]
+
+
+def figure_rtds_spectra(run: Run):
+    if not (is_rtds(run) and run.has("z", "gamma")):
+        return None
+    wins = spectrum_windows(run)
+    if not wins:
+        return None
+    fig, ax = plt.subplots(figsize=(9, 4.8))
+    for (label, m), colour in zip(wins, ("k", "0.6", "C0")):
+        f, a = amplitude_spectrum(run.signals["z"][m], run.rate_hz)
+        ax.semilogy(f, np.maximum(a * MM, 1e-9), color=colour, lw=0.9,
+                    label=f"{label}, {run.t[m][0]:.2f}–{run.t[m][-1]:.2f} s")
+    ax.set_xlim(0, min(60.0, run.rate_hz / 2))
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("amplitude of z [mm]")
+    ax.grid(True, which="both", lw=0.3)
+    ax.legend(fontsize=7)
+    fig.suptitle(_title(run, "spectrum of z (seed 000 Fig. 14)"), fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
 FIGURES = (
     ("time_histories.png", figure_time_histories),
     ("damper_loops.png", figure_damper_loops),
     ("synchronization.png", figure_synchronization),
+    ("rtds_time_histories.png", figure_rtds_time_histories),
+    ("rtds_synchronization.png", figure_rtds_synchronization),
+    ("rtds_force_velocity.png", figure_rtds_force_velocity),
+    ("rtds_envelope.png", figure_rtds_envelope),
+    ("rtds_spectra.png", figure_rtds_spectra),
 )
 
 

@@ -232,3 +232,98 @@ def test_unreadable_summary_is_a_one_line_error(tmp_path, capsys):
     assert r.returncode == 2
     assert len(r.stderr.strip().splitlines()) == 1
     assert os.path.join(run_dir, "summary.json") in r.stderr
+
+
+# --- rotor RTDS runs ----------------------------------------------------------------------------
+
+RTDS_UNITS = {"z": "m", "z_dot": "m/s", "x": "m", "x_true": "m", "v": "m/s", "command": "m",
+              "F_num": "N", "F_meas": "N", "F_specimen": "N", "F_fb": "N", "gamma": "-",
+              "utilization": "-", "psi": "rad"}
+UNITS.update(RTDS_UNITS)
+RTDS_FIGURES = ("rtds_time_histories.png", "rtds_synchronization.png", "rtds_force_velocity.png",
+                "rtds_envelope.png", "rtds_spectra.png")
+
+
+def rtds_signals(duration=12.0, gamma_start=3.0, ramp=5.0, grow_from=None):
+    """A 3.5 Hz damper stroke with a 1 ms lagging actuator, γ ramp, relief-valve-like force;
+    optionally a 9 Hz oscillation growing from `grow_from` (an unstable run)."""
+    t = np.arange(int(duration * 1000)) / 1000.0
+    w = 2 * np.pi * 3.5
+    z = 0.015 * np.sin(w * t)
+    if grow_from is not None:
+        z = z + 1e-4 * np.exp(1.5 * np.clip(t - grow_from, 0, None)) * np.sin(2 * np.pi * 9 * t)
+    zd = np.gradient(z, t)
+    x = 0.015 * np.sin(w * (t - 1e-3))
+    v = 0.015 * w * np.cos(w * (t - 1e-3))
+    f_num = np.sign(zd) * np.minimum(3.7e5 * np.abs(zd), 1e4 + 1.55e4 * np.clip(np.abs(zd) - 0.027, 0, None))
+    f_meas = np.sign(v) * np.minimum(3.0e5 * np.abs(v), 1e4 + 1.5e4 * np.clip(np.abs(v) - 0.03, 0, None))
+    g = np.clip((t - gamma_start) / ramp, 0, 1)
+    return {"t": t, "psi": w * t, "gamma": g, "z": z, "z_dot": zd, "x": x, "x_true": x, "v": v,
+            "command": z, "F_num": f_num, "F_meas": f_meas, "F_specimen": f_meas,
+            "F_fb": (1 - g) * f_num + g * f_meas,
+            "utilization": np.abs(f_meas) / 50e3 + (v / 0.5) ** 2}
+
+
+def rtds_summary(reason="completed", time_s=12.0):
+    return {"kind": "rotor_rtds", "stop": {"reason": reason, "time_s": time_s},
+            "envelope": {"force_kN": 50.0, "velocity_mm_s": 500.0, "limit": 0.75}}
+
+
+def test_rtds_run_writes_the_rtds_figures_only(tmp_path, capsys):
+    run_dir = write_run(str(tmp_path / "rtds"), rtds_signals(), summary=rtds_summary(),
+                        attrs={"scenario": "rotor_lag_damper_rtds", "rate_hz": 1000.0, "rths_version": "0.1.0"})
+    r = run_main(capsys, run_dir)
+    assert r.returncode == 0, r.stderr
+    assert [os.path.basename(p) for p in r.stdout.split()] == list(RTDS_FIGURES)
+    for p in r.stdout.split():
+        assert_nontrivial_png(p)
+
+
+def test_rtds_detected_by_channels_without_summary(tmp_path):
+    run_dir = write_run(str(tmp_path / "rtds"), rtds_signals(duration=9.0),
+                        attrs={"scenario": "r", "rate_hz": 1000.0, "rths_version": "0.1.0"})
+    assert plot.is_rtds(plot.load_run(run_dir))
+
+
+def test_rtds_windows_follow_gamma(tmp_path):
+    run_dir = write_run(str(tmp_path / "rtds"), rtds_signals(duration=12.0, gamma_start=3.0, ramp=5.0),
+                        summary=rtds_summary(),
+                        attrs={"scenario": "r", "rate_hz": 1000.0, "rths_version": "0.1.0"})
+    run = plot.load_run(run_dir)
+    w = plot.rtds_windows(run, 1.0)
+    t0, t1 = run.t[w["gamma0"]], run.t[w["gamma1"]]
+    assert abs(t0[-1] - 3.0) <= 1e-3 and abs(t0[0] - 2.0) <= 2e-3  # the last second at γ = 0
+    assert abs(t1[-1] - run.t[-1]) < 1e-12 and abs(t1[0] - (run.t[-1] - 1.0)) <= 2e-3
+    assert np.all(run.signals["gamma"][w["gamma1"]] == 1.0)
+
+
+def test_rtds_spectra_of_a_tripped_run_compare_pre_trip_and_trip_windows(tmp_path):
+    sig = rtds_signals(duration=10.0, gamma_start=1.0, ramp=2.0, grow_from=3.0)
+    run_dir = write_run(str(tmp_path / "trip"), sig, summary=rtds_summary("failsafe:instability", 9.999),
+                        attrs={"scenario": "r", "rate_hz": 1000.0, "rths_version": "0.1.0"})
+    run = plot.load_run(run_dir)
+    wins = plot.spectrum_windows(run, 2.0)
+    assert [w[0].split()[0] for w in wins] == ["stable", "unstable"]
+    (_, pre), (_, trip) = wins
+    assert abs(run.t[pre][0] - 3.0) < 2e-3 and abs(run.t[trip][-1] - run.t[-1]) < 1e-12
+    # The growing 9 Hz component dominates the trip window's spectrum above the 3.5 Hz forcing band.
+    f, a_pre = plot.amplitude_spectrum(run.signals["z"][pre], 1000.0)
+    _, a_trip = plot.amplitude_spectrum(run.signals["z"][trip], 1000.0)
+    band = (f > 7) & (f < 11)
+    assert abs(f[band][np.argmax(a_trip[band])] - 9.0) < 0.6
+    assert a_trip[band].max() > 20 * a_pre[band].max()
+
+
+def test_amplitude_spectrum_reads_an_on_bin_sine_exactly():
+    n, rate = 2000, 1000.0
+    t = np.arange(n) / rate
+    f, a = plot.amplitude_spectrum(0.003 * np.sin(2 * np.pi * 3.5 * t), rate)  # 3.5 Hz = bin 7
+    assert abs(f[np.argmax(a)] - 3.5) < 1e-12
+    assert abs(a.max() - 0.003) < 1e-9
+
+
+def test_envelope_boundary_satisfies_the_utilization_rule():
+    for u in (1.0, 0.75, 0.5):
+        v, fk = plot.envelope_boundary(50.0, 500.0, u)
+        assert np.allclose(np.abs(fk) / 50.0 + (v / 500.0) ** 2, u)
+        assert abs(fk.max() - 50.0 * u) < 1e-2 and abs(np.abs(v).max() - 500.0 * np.sqrt(u)) < 1e-9
