@@ -3,8 +3,8 @@
 //
 // A run does, in order (seed 000 Sec. 3.1, the robust transfer-system design):
 //   (a) transfer-system identification (Step 2): a sine sweep r(t) = A w(t) sin(2π (f0 t +
-//       (f1 − f0) t² / (2 T))) from f0 to f1 over T (seed: 0–10 Hz, 60 s, ±5 mm; w a 1 s
-//       half-cosine taper at both ends) is commanded to the emulated rig loaded by the specimen,
+//       (f1 − f0) t² / (2 T))) from f0 to f1 over T (seed: 0–10 Hz, 60 s, ±5 mm; w a Tukey
+//       taper of min(1 s, T/10) at both ends) is commanded to the emulated rig loaded by the specimen,
 //       the LVDT records x, and the first-order model G_n(s) = g/(s + p) (Eq. 17) is fitted
 //       (identification/first_order_model.h). Skipped when [compensation] gives gain and pole
 //       or [identification] skip = true;
