@@ -1,6 +1,6 @@
 rths_library(NAME scenario
   SOURCES table_reader.cc scenario.cc damper_params.cc build.cc run.cc table.cc characterization.cc
-          blade_config.cc rotor_stability.cc rotor_rtds.cc
+          blade_config.cc rotor_stability.cc rotor_steady_state.cc sweep.cc rotor_rtds.cc
   DEPS rths::hybrid rths::excitation rths::analysis rths::runtime rths::transfer_identification
        tomlplusplus::tomlplusplus
        nlohmann_json::nlohmann_json)
