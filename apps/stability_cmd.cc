@@ -23,8 +23,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-json NumberOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
 struct PhaseRequest {
   analysis::TransferFunction g;
   double frequency_hz = 0.0;

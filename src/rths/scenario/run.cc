@@ -204,7 +204,12 @@ std::string FormatSummary(const nlohmann::json& j) {
     if (j.contains("stability_prediction") && j["stability_prediction"].is_object()) {
       const auto& sp = j["stability_prediction"];
       if (sp.contains("critical_delay_s") && sp["critical_delay_s"].is_number())
-        out += fmt::format("predicted critical delay {:.3f} ms\n", sp["critical_delay_s"].get<double>() * 1e3);
+        out += fmt::format("predicted critical delay {:.3f} ms (slope {}, mode {}: rths stability)\n",
+                           sp["critical_delay_s"].get<double>() * 1e3,
+                           sp.value("limiting_slope", std::string("?")),
+                           sp.contains("limiting_mode_name") && sp["limiting_mode_name"].is_string()
+                               ? sp["limiting_mode_name"].get<std::string>()
+                               : std::string("?"));
       else
         out += "predicted: stable for all delays\n";
     }
@@ -215,13 +220,13 @@ std::string FormatSummary(const nlohmann::json& j) {
     if (t.contains("delay_ms")) out += fmt::format(", delay {:.3f} ms", t["delay_ms"].get<double>());
     out += "\n";
     const auto& e = j["envelope"];
-    out += fmt::format("actuator utilization (whole run): max {:.2f}, above 0.5 {:.1f} %, above 0.75 {:.1f} % (limit {:.2f}: {})\n",
+    out += fmt::format("actuator utilization (whole run): max {:.3f}, above 0.5 {:.1f} %, above 0.75 {:.1f} % (limit {:.2f}: {})\n",
                        e["max_utilization"].get<double>(), 100 * e["fraction_above_0p5"].get<double>(),
                        100 * e["fraction_above_0p75"].get<double>(), e["limit"].get<double>(),
                        e["within_limit"].get<bool>() ? "within" : "EXCEEDED");
     if (e.contains("window")) {
       const auto& w = e["window"];
-      out += fmt::format("  from {:.2f} s: max {:.2f}, above 0.5 {:.1f} %, above 0.75 {:.1f} % ({})\n", w["start_s"].get<double>(),
+      out += fmt::format("  from {:.2f} s: max {:.3f}, above 0.5 {:.1f} %, above 0.75 {:.1f} % ({})\n", w["start_s"].get<double>(),
                          w["max_utilization"].get<double>(), 100 * w["fraction_above_0p5"].get<double>(),
                          100 * w["fraction_above_0p75"].get<double>(), w["within_limit"].get<bool>() ? "within" : "EXCEEDED");
     }
