@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include "rths/core/error.h"
 #include "rths/scenario/build.h"
@@ -134,6 +135,25 @@ analysis::DelaySystem BladeDamperDelaySystem(const structures::RotorBlade& blade
   return sys;
 }
 
+StabilitySettings ReadStabilitySettings(const Scenario& s, bool verify) {
+  if (s.root.contains("stability") && !s.root["stability"].as_table())
+    throw ConfigError::At(s.path, "stability", "", "must be a table", "[stability] (docs/scenarios.md)");
+  TableReader st(s.root["stability"].as_table(), s.path, "stability");
+  StabilitySettings out;
+  out.v_max = 1e-3 * st.Number("velocity_max_mm_s", 450.0, 1e-3, 1e5);
+  out.points = static_cast<int>(st.Integer("points", 40, 3, 10000));
+  out.command = st.Number("command", 0.0, -1e6, 1e6);
+  out.azimuth_samples = static_cast<int>(st.Integer("azimuth_samples", 72, 1, 100000));
+  out.c1 = st.OptionalNumber("c1_N_s_per_m", 1e-9, 1e12);
+  out.c2 = st.OptionalNumber("c2_N_s_per_m", 1e-9, 1e12);
+  if (out.c1.has_value() != out.c2.has_value())
+    st.Fail(out.c1 ? "c2_N_s_per_m" : "c1_N_s_per_m", "is required when the other slope is given",
+            "both c1_N_s_per_m and c2_N_s_per_m, or neither (fitted to the damper model)");
+  out.verify = st.Bool("verify", verify);
+  st.CheckUnknown();
+  return out;
+}
+
 RotorStabilityPrediction PredictRotorStability(const Scenario& s, bool verify) {
   RotorStabilityPrediction out;
   const toml::table* blade_t = s.root["blade"].as_table();
@@ -142,19 +162,12 @@ RotorStabilityPrediction PredictRotorStability(const Scenario& s, bool verify) {
   out.blade = ReadBladeConfig(s, TableReader(blade_t, s.path, "blade"));
   const structures::RotorBlade blade(out.blade.params);
 
-  TableReader st(s.root["stability"].as_table(), s.path, "stability");
-  const double v_max = 1e-3 * st.Number("velocity_max_mm_s", 450.0, 1e-3, 1e5);
-  const int points = static_cast<int>(st.Integer("points", 40, 3, 10000));
-  const double command = st.Number("command", 0.0, -1e6, 1e6);
-  const int az = static_cast<int>(st.Integer("azimuth_samples", 72, 1, 100000));
-  auto c1 = st.OptionalNumber("c1_N_s_per_m", 1e-9, 1e12);
-  auto c2 = st.OptionalNumber("c2_N_s_per_m", 1e-9, 1e12);
-  if (c1.has_value() != c2.has_value())
-    st.Fail(c1 ? "c2_N_s_per_m" : "c1_N_s_per_m", "is required when the other slope is given",
-            "both c1_N_s_per_m and c2_N_s_per_m, or neither (fitted to the damper model)");
+  const StabilitySettings set = ReadStabilitySettings(s, verify);
+  const double v_max = set.v_max, command = set.command;
+  const int points = set.points, az = set.azimuth_samples;
+  const std::optional<double> c1 = set.c1, c2 = set.c2;
   analysis::DdeStabilityOptions opt;
-  opt.verify = st.Bool("verify", verify);
-  st.CheckUnknown();
+  opt.verify = set.verify;
 
   int substeps = 1;
   const toml::table* damper_t = s.root["damper"].as_table();
@@ -188,12 +201,13 @@ RotorStabilityPrediction PredictRotorStability(const Scenario& s, bool verify) {
   out.c1 = analysis::AnalyzeDelayStability(BladeDamperDelaySystem(blade, out.slopes.c1, az), opt);
   out.c2 = analysis::AnalyzeDelayStability(BladeDamperDelaySystem(blade, out.slopes.c2, az), opt);
   out.critical_delay_s = kInf;
-  for (auto [r, name] : {std::pair{&out.c1, "c1"}, {&out.c2, "c2"}}) {
-    if (!r->stable_for_all_delays && r->critical_delay_s < out.critical_delay_s) {
-      out.critical_delay_s = r->critical_delay_s;
-      out.crossing_frequency_rad_s = r->crossing_frequency_rad_s;
-      out.limiting_slope = name;
-      out.limiting_mode = r->crossing_mode;
+  for (int k = 0; k < 2; ++k) {
+    const analysis::DdeStabilityResult& r = k == 0 ? out.c1 : out.c2;
+    if (!r.stable_for_all_delays && r.critical_delay_s < out.critical_delay_s) {
+      out.critical_delay_s = r.critical_delay_s;
+      out.crossing_frequency_rad_s = r.crossing_frequency_rad_s;
+      out.limiting_slope = k == 0 ? std::string("c1") : std::string("c2");
+      out.limiting_mode = r.crossing_mode;
     }
   }
   return out;

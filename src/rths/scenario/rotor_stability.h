@@ -36,6 +36,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,18 @@ struct RotorStabilityPrediction {
   int limiting_mode = -1;               // 0-based mode carrying the critical root
   double g_variation = 0.0;             // max_ψ |g(ψ) − ⟨g⟩| / |⟨g⟩|
 };
+
+// The [stability] table, checked (unknown keys and out-of-range values are ConfigErrors). Other
+// scenario kinds call it to check the table without running the prediction.
+struct StabilitySettings {
+  double v_max = 0.45;  // m/s
+  int points = 40;
+  double command = 0.0;
+  int azimuth_samples = 72;
+  std::optional<double> c1, c2;  // N s/m
+  bool verify = true;
+};
+StabilitySettings ReadStabilitySettings(const Scenario& s, bool verify = true);
 
 // Reads [blade], [damper] and [stability] of s (unknown keys in [stability] are errors) and
 // predicts the critical delay.

@@ -1,5 +1,7 @@
 #include "rths/scenario/rotor_steady_state.h"
 
+#include "rths/scenario/rotor_stability.h"
+
 #include <fmt/format.h>
 
 #include <chrono>
@@ -32,6 +34,9 @@ BuiltRotorSteadyState BuildRotorSteadyState(const Scenario& s) {
   r.String("description", "");
   r.String("kind", "rotor_steady_state", {"rotor_steady_state"});
   BladeConfig blade = ReadBladeConfig(s, r.Sub("blade"));
+  // [stability] is for `rths stability` (scenario/rotor_stability.h); checked here, not used.
+  r.Accept("stability");
+  ReadStabilitySettings(s);
 
   hybrid::RotorSteadyStateParams p;
   p.forcing = blade.forcing;
