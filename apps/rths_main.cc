@@ -23,6 +23,7 @@
 #include "rths/core/error.h"
 #include "rths/scenario/run.h"
 #include "rths/scenario/scenario.h"
+#include "cli_util.h"
 #include "stability_cmd.h"
 #include "sweep_cmd.h"
 #include "table.h"
@@ -32,46 +33,15 @@ namespace {
 std::atomic<const char*> g_stop{nullptr};
 extern "C" void OnSignal(int) { g_stop.store("signal"); }
 
-std::string Timestamp() {
-  std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&t));
-  return buf;
-}
-
-// A progress bar on a terminal, plain progress lines otherwise.
-std::function<void(double)> MakeProgress(bool quiet, const std::string& label) {
-  if (quiet) return {};
-  const bool tty = isatty(STDERR_FILENO);
-  auto last = std::make_shared<int>(-1);
-  return [tty, last, label](double f) {
-    int pct = static_cast<int>(f * 100.0 + 1e-9);
-    if (tty) {
-      if (pct == *last) return;
-      *last = pct;
-      int w = 30, filled = pct * w / 100;
-      std::fprintf(stderr, "\r%s [%s%s] %3d%%", label.c_str(), std::string(filled, '#').c_str(),
-                   std::string(w - filled, '.').c_str(), pct);
-      if (pct >= 100) std::fprintf(stderr, "\n");
-    } else {
-      int bucket = pct / 25;
-      if (bucket == *last) return;
-      *last = bucket;
-      std::fprintf(stderr, "%s: %d%%\n", label.c_str(), bucket * 25);
-    }
-    std::fflush(stderr);
-  };
-}
-
 int CmdRun(const std::string& path, const std::vector<std::string>& sets, std::string out, bool csv,
            bool quiet) {
   auto s = rths::scenario::LoadScenario(path, sets);
-  if (out.empty()) out = fmt::format("runs/{}-{}", s.name, Timestamp());
+  if (out.empty()) out = fmt::format("runs/{}-{}", s.name, rths::apps::Timestamp());
   rths::scenario::RunOptions o;
   o.out_dir = out;
   o.csv = csv;
   o.stop_flag = &g_stop;
-  o.progress = MakeProgress(quiet, s.name);
+  o.progress = rths::apps::MakeProgress(quiet, s.name);
   if (!quiet) o.message = [](const std::string& m) { std::fprintf(stderr, "%s\n", m.c_str()); };
   auto r = rths::scenario::RunScenario(s, o);
   std::cout << rths::scenario::FormatSummary(r.summary);

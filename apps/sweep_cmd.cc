@@ -1,5 +1,7 @@
 #include "sweep_cmd.h"
 
+#include "cli_util.h"
+
 #include <fmt/format.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -15,40 +17,6 @@
 #include "rths/scenario/sweep.h"
 
 namespace rths::apps {
-namespace {
-
-// A progress bar on a terminal, plain progress lines otherwise (as MakeProgress in rths_main.cc).
-std::function<void(double)> Progress(bool quiet, const std::string& label) {
-  if (quiet) return {};
-  const bool tty = isatty(STDERR_FILENO);
-  auto last = std::make_shared<int>(-1);
-  return [tty, last, label](double f) {
-    int pct = static_cast<int>(f * 100.0 + 1e-9);
-    if (tty) {
-      if (pct == *last) return;
-      *last = pct;
-      int w = 30, filled = pct * w / 100;
-      std::fprintf(stderr, "\r%s [%s%s] %3d%%", label.c_str(), std::string(filled, '#').c_str(),
-                   std::string(w - filled, '.').c_str(), pct);
-      if (pct >= 100) std::fprintf(stderr, "\n");
-    } else {
-      int bucket = pct / 25;
-      if (bucket == *last) return;
-      *last = bucket;
-      std::fprintf(stderr, "%s: %d%%\n", label.c_str(), bucket * 25);
-    }
-    std::fflush(stderr);
-  };
-}
-
-std::string Timestamp() {
-  std::time_t t = std::time(nullptr);
-  char buf[32];
-  std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&t));
-  return buf;
-}
-
-}  // namespace
 
 int CmdSweep(const std::string& path, std::string out, int threads, bool quiet, bool plots,
              const std::atomic<const char*>* stop_flag) {
@@ -58,7 +26,7 @@ int CmdSweep(const std::string& path, std::string out, int threads, bool quiet, 
   scenario::SweepOptions o;
   o.threads = threads;
   o.stop_flag = stop_flag;
-  o.progress = Progress(quiet, stem);
+  o.progress = MakeProgress(quiet, stem);
   const scenario::SweepResult r = scenario::RunSweep(spec, o);
   const nlohmann::json j = scenario::WriteSweep(out, spec, r);
   const auto& c = j["counts"];

@@ -1,5 +1,7 @@
 #include "table.h"
 
+#include "cli_util.h"
+
 #include <fmt/format.h>
 #include <unistd.h>
 
@@ -19,10 +21,7 @@ int CmdTable(const std::string& path, const std::vector<std::string>& varies,
   std::vector<scenario::Vary> v;
   for (const auto& a : varies) v.push_back(scenario::ParseVary(a));
   if (out.empty()) {
-    std::time_t t = std::time(nullptr);
-    char buf[32];
-    std::strftime(buf, sizeof buf, "%Y%m%d-%H%M%S", std::localtime(&t));
-    out = fmt::format("runs/{}-table-{}", std::filesystem::path(path).stem().string(), buf);
+    out = fmt::format("runs/{}-table-{}", std::filesystem::path(path).stem().string(), Timestamp());
   }
   scenario::TableOptions o;
   o.out_dir = out;
