@@ -98,9 +98,11 @@ void ForceRecord::Validate() const {
 }
 
 std::vector<double> SimulateForce(dampers::Damper& d, const ForceRecord& r, int substeps) {
-  const std::size_t n = r.force.size();
+  // The motion and command define the run (the measured force may not be there yet).
+  const std::size_t n = std::min({r.x.size(), r.v.size(), r.command.size()});
   std::vector<double> out(n);
   d.Reset();
+  if (n == 0) return out;
   out[0] = d.force();
   const double h = r.dt / substeps;
   for (std::size_t i = 0; i + 1 < n; ++i) {

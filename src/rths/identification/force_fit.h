@@ -43,8 +43,8 @@ struct ForceRecord {
   void Validate() const;
 };
 
-// Drives d through r (d is Reset first); returns the model force at every sample (the force at
-// sample 0 is d's force after Reset).
+// Drives d through r's motion and command (d is Reset first; r.force is not used); returns the
+// model force at every sample (the force at sample 0 is d's force after Reset).
 std::vector<double> SimulateForce(dampers::Damper& d, const ForceRecord& r, int substeps = 1);
 
 // Seed 003 Eq. (15) over samples from index `first` on.

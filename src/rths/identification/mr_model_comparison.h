@@ -1,0 +1,70 @@
+// rths identification: the BMM against a Bouc–Wen comparator, both identified on records of an
+// emulated "truth" damper that neither contains exactly (issue 4 item 2; seed 003 "Test for MR
+// damper model": RMSE 55.7 N for the BMM vs 103.1 N for an improved Bouc–Wen, amplitude error in
+// the 17–18 Hz band 7.5 % vs 27 %).
+//
+// Truth: the BMM of seed 003 (dampers/bmm_damper.h) wrapped by dampers::WithUnmodelledEffects —
+// a current-to-field lag, Dahl friction and moving-mass inertia — and measured by a load cell
+// with Gaussian noise. Identification records: 1–4 Hz linear sine sweeps at 10 mm (the seed's
+// identification tests) at several currents. Validation records (not used in the fits): a
+// two-tone 1.5 + 6 Hz motion at 0.3 A and 0.7 A, and 17, 17.5, 18 Hz sines at 0.5 mm, 0.4 A (the
+// seed's small-amplitude band).
+// Models fitted (identification/force_fit.h, the same budget for both):
+//   BMM: F_f, F_c, μ1, K_mw, δ, α and a scale of the τ1(I) cubic (the seed's parameters with the
+//        cubic's shape kept), Table-2/3 bounds where the seed gives them;
+//   Bouc–Wen (Spencer et al. 1997, dampers/spencer_bouc_wen.h, command = current in A): c0a, c0b,
+//        α_a, α_b, c1a, k0, β (= γ), η, within ×/÷30 of Spencer's parameters scaled to this
+//        damper's force level (×0.1; A = 301, n = 2 kept).
+// Results: validation RMSE of each model (Eq. 15) and the mean first-harmonic amplitude error
+// over the 17–18 Hz sines.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <functional>
+#include <vector>
+
+#include "rths/dampers/bmm_damper.h"
+#include "rths/dampers/unmodelled_effects.h"
+#include "rths/identification/force_fit.h"
+
+namespace rths::identification {
+
+struct MrComparisonSpec {
+  dampers::BmmParams truth = dampers::Seed003BmmParams();
+  dampers::UnmodelledEffects effects{.field_lag_s = 0.008, .dahl_stiffness = 1e5, .dahl_force = 20.0,
+                                     .moving_mass_kg = 0.3, .substeps = 4};
+  double noise_N = 3.0;
+  std::vector<double> currents = {0.0, 0.25, 0.5, 0.75, 1.0};
+  double sweep_seconds = 2.0;
+  int global_evaluations = 300;
+  int local_evaluations = 200;
+  unsigned seed = 1;
+  std::function<void(const char* model, int evaluations, double rmse)> progress;
+};
+
+struct ModelScore {
+  std::vector<std::string> names;
+  std::vector<double> params;
+  double fit_rmse_N = 0;         // on the identification records
+  double validation_rmse_N = 0;  // on the held-out records
+  double band_amplitude_error = 0;  // mean |A_model/A_truth − 1| at 17, 17.5, 18 Hz
+  int evaluations = 0;
+};
+
+struct MrComparisonResult {
+  ModelScore bmm, bouc_wen;
+  double truth_validation_rms_N = 0;  // RMS of the truth's validation force (scale)
+  nlohmann::json ToJson() const;
+};
+
+// Records of the truth damper (noise from `seed`).
+std::vector<ForceRecord> TruthIdentificationRecords(const MrComparisonSpec& s);
+std::vector<ForceRecord> TruthValidationRecords(const MrComparisonSpec& s);
+
+MrComparisonResult CompareMrModels(const MrComparisonSpec& s);
+
+// First-harmonic amplitude of x at f_hz over samples [first, end) (least squares on cos, sin).
+double HarmonicAmplitude(const std::vector<double>& x, double dt, double f_hz, std::size_t first);
+
+}  // namespace rths::identification
