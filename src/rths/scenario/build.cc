@@ -17,6 +17,7 @@
 #include "rths/control/make_controller.h"
 #include "rths/core/error.h"
 #include "rths/core/units.h"
+#include "rths/dampers/bmm_damper.h"
 #include "rths/dampers/hyperbolic_tangent.h"
 #include "rths/dampers/hydraulic_damper.h"
 #include "rths/dampers/linear_viscous.h"
@@ -125,7 +126,7 @@ excitation::GroundMotion ReadExcitation(const Scenario& s, TableReader ex, TestI
 // Every documented [damper] key (docs/scenarios.md), whichever model reads it.
 constexpr const char* kDamperKeys[] = {"model", "parameters", "substeps", "c_N_s_per_m", "k_N_per_m",
                                        "c1_N_s_per_m", "c2_N_s_per_m", "critical_velocity_m_s",
-                                       "fluid_stiffness_N_per_m"};
+                                       "fluid_stiffness_N_per_m", "temperature_C", "field_time_constant_s"};
 
 }  // namespace
 
@@ -141,8 +142,10 @@ std::unique_ptr<dampers::Damper> BuildDamper(const Scenario& s, TableReader d, s
   d.OptionalNumber("c2_N_s_per_m", 1e-6, 1e12);
   d.OptionalNumber("critical_velocity_m_s", 1e-9, 100.0);
   d.OptionalNumber("fluid_stiffness_N_per_m", 1e-6, 1e15);
+  d.OptionalNumber("temperature_C", -60.0, 200.0);
+  d.OptionalNumber("field_time_constant_s", 0.0, 10.0);
   *model_name = d.String("model", "mr_tanh",
-                         {"mr_tanh", "spencer_bouc_wen", "linear_viscous", "hydraulic_baseline",
+                         {"mr_tanh", "bmm", "spencer_bouc_wen", "linear_viscous", "hydraulic_baseline",
                           "hydraulic_refined", "hydraulic_semi_active", "piecewise_linear_relief"});
   *substeps = static_cast<int>(d.Integer("substeps", 1, 1, 1024));
   std::unique_ptr<dampers::Damper> out;
@@ -161,6 +164,13 @@ std::unique_ptr<dampers::Damper> BuildDamper(const Scenario& s, TableReader d, s
     }
     p = ReadMrTanhParams(path);
     out = std::make_unique<dampers::HyperbolicTangentDamper>(p);
+  } else if (*model_name == "bmm") {
+    // Seed 003 bi-plastic Bingham–Maxwell model (dampers/bmm_damper.h), command = coil current (A).
+    dampers::BmmParams bp = dampers::Seed003BmmParams();
+    bp.temperature_C = d.Number("temperature_C", bp.temperature_C, -60.0, 200.0);
+    bp.field_time_constant = d.Number("field_time_constant_s", bp.field_time_constant, 0.0, 10.0);
+    bp.Validate(s.path, "damper");
+    out = std::make_unique<dampers::BmmDamper>(bp);
   } else if (*model_name == "spencer_bouc_wen") {
     auto p = dampers::Spencer1997Params();
     p.Validate(s.path);

@@ -6,12 +6,14 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "rths/analysis/metrics.h"
 #include "rths/core/error.h"
 #include "rths/core/recording.h"
 #include "rths/core/time.h"
 #include "rths/core/units.h"
+#include "rths/dampers/bmm_damper.h"
 #include "rths/runtime/signal_files.h"
 #include "rths/scenario/build.h"
 #include "rths/scenario/table_reader.h"
@@ -30,26 +32,62 @@ RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
   r.String("description", "");
   r.String("kind", "characterization", {"characterization"});
   const double rate = r.Number("rate_hz", 1000.0, 10.0, 1e6);
-  auto m = r.Sub("motion");
-  if (!m.present()) r.Fail("motion", "is required for kind = \"characterization\"");
-  const double f = m.RequiredNumber("frequency_hz", 1e-3, 1e3);
+  // Two layouts: a [motion] table (sine, seed 000) or top-level keys with motion = "triangular" |
+  // "sine" (seed 003 / issue 4 contract). See the header.
+  const bool flat = s.root["motion"].is_string();
+  bool triangular = false;
+  double f = 0.0, X = 0.0, command = 0.0, settle = 0.5;
+  int cycles = 0, ramp = 0;
+  std::optional<double> temperature;
+  if (flat) {
+    triangular = r.String("motion", "sine", {"triangular", "sine"}) == "triangular";
+    X = r.RequiredNumber("amplitude_m", 1e-9, 10.0);
+    // Exactly one of velocity_m_s (triangular: the constant speed; sine: the peak velocity) and
+    // frequency_hz.
+    auto vel = r.OptionalNumber("velocity_m_s", 1e-9, 100.0);
+    auto freq = r.OptionalNumber("frequency_hz", 1e-4, 1e3);
+    if (vel.has_value() == freq.has_value())
+      r.Fail(vel ? "frequency_hz" : "velocity_m_s", "give exactly one of velocity_m_s and frequency_hz");
+    f = freq ? *freq : triangular ? *vel / (4.0 * X) : *vel / (2 * M_PI * X);
+    if (triangular) {
+      if (r.Has("ramp_cycles")) r.Fail("ramp_cycles", "is for motion = \"sine\" only");
+    } else {
+      ramp = static_cast<int>(r.Integer("ramp_cycles", 0, 0, 1000));
+    }
+    cycles = static_cast<int>(r.Integer("cycles", 3, 1, 100000));
+    command = r.Number("current_A", 0.0, -100.0, 100.0);
+    temperature = r.OptionalNumber("temperature_C", -60.0, 200.0);
+    settle = r.Number("settle_fraction", 0.5, 0.0, 0.95);
+  } else {
+    auto m = r.Sub("motion");
+    if (!m.present()) r.Fail("motion", "is required for kind = \"characterization\": a [motion] table, or motion = \"triangular\" | \"sine\"");
+    f = m.RequiredNumber("frequency_hz", 1e-3, 1e3);
+    auto vel = m.OptionalNumber("velocity_amplitude_mm_s", 1e-6, 1e7);
+    auto amp = m.OptionalNumber("amplitude_mm", 1e-6, 1e5);
+    if (vel.has_value() == amp.has_value())
+      m.Fail(vel ? "amplitude_mm" : "velocity_amplitude_mm_s", "give exactly one of velocity_amplitude_mm_s and amplitude_mm");
+    X = amp ? *amp * units::kMm : *vel * units::kMm / (2 * M_PI * f);
+    cycles = static_cast<int>(m.Integer("cycles", 6, 1, 100000));
+    ramp = static_cast<int>(m.Integer("ramp_cycles", 2, 0, 1000));
+    command = m.Number("command", 0.0, -1e3, 1e3);
+    m.CheckUnknown();
+  }
   const double w = 2 * M_PI * f;
-  auto vel = m.OptionalNumber("velocity_amplitude_mm_s", 1e-6, 1e7);
-  auto amp = m.OptionalNumber("amplitude_mm", 1e-6, 1e5);
-  if (vel.has_value() == amp.has_value())
-    m.Fail(vel ? "amplitude_mm" : "velocity_amplitude_mm_s", "give exactly one of velocity_amplitude_mm_s and amplitude_mm");
-  const double X = amp ? *amp * units::kMm : *vel * units::kMm / w;
-  const int cycles = static_cast<int>(m.Integer("cycles", 6, 1, 100000));
-  const int ramp = static_cast<int>(m.Integer("ramp_cycles", 2, 0, 1000));
-  const double command = m.Number("command", 0.0, -1e3, 1e3);
-  m.CheckUnknown();
   std::string model;
   int substeps = 1;
+  const bool damper_temperature = r.Sub("damper").Has("temperature_C");
   auto damper = BuildDamper(s, r.Sub("damper"), &model, &substeps);
   r.CheckUnknown();
+  auto* bmm = dynamic_cast<dampers::BmmDamper*>(damper.get());
+  if (temperature) {
+    if (!bmm) r.Fail("temperature_C", fmt::format("needs damper.model = \"bmm\" (model \"{}\" has no temperature)", model));
+    if (damper_temperature) r.Fail("temperature_C", "is also given as damper.temperature_C; give it once");
+    bmm->set_temperature_C(*temperature);
+  }
 
   TimeBase tb(rate);
   const Tick steps = tb.StepsIn((ramp + cycles) / f);
+  if (steps < 4) r.Fail(flat ? "amplitude_m" : "motion", fmt::format("the motion lasts {} steps at {} Hz; it needs at least 4", steps, rate));
   Recording rec;
   auto ct = rec.Add("t", "s", "time"), cx = rec.Add("xm", "m", "imposed damper displacement"),
        cv = rec.Add("vm", "m/s", "imposed damper velocity"), cf = rec.Add("fd", "N", "damper force"),
@@ -57,7 +95,16 @@ RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
        cc = rec.Add("i_coil", "A", "damper coil current");
   rec.Reserve(static_cast<std::size_t>(steps + 1));
   const double t_ramp = ramp / f;
+  const double period = 1.0 / f;
   auto motion = [&](double t) {
+    if (triangular) {
+      // x = X tri(t/T): 0 → X over T/4, → −X at 3T/4, → 0 at T; v = ±4 X f.
+      const double ph = t * f - std::floor(t * f);
+      const double v = 4.0 * X * f;
+      if (ph < 0.25) return Motion{4.0 * X * ph, v, 0.0};
+      if (ph < 0.75) return Motion{X * (2.0 - 4.0 * ph), -v, 0.0};
+      return Motion{X * (4.0 * ph - 4.0), v, 0.0};
+    }
     // amplitude taper a(t) = (1 − cos(π t / t_ramp))/2 during the ramp, 1 after.
     double a = 1.0, da = 0.0;
     if (t < t_ramp) {
@@ -132,14 +179,51 @@ RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
   j["duration_s"] = tb.TimeOf(steps);
   j["steps"] = steps;
   j["test"] = {{"damper", model}, {"damper_substeps", substeps}};
-  j["motion"] = {{"frequency_hz", f}, {"amplitude_mm", X / units::kMm}, {"velocity_amplitude_mm_s", X * w / units::kMm},
-                 {"cycles", cycles}, {"ramp_cycles", ramp}, {"command", command}};
+  if (flat) {
+    j["motion"] = {{"type", triangular ? "triangular" : "sine"}, {"amplitude_m", X}, {"frequency_hz", f},
+                   {"cycles", cycles}, {"current_A", command}, {"settle_fraction", settle}};
+    j["motion"]["velocity_m_s"] = triangular ? 4.0 * X * f : X * w;
+    if (!triangular) j["motion"]["ramp_cycles"] = ramp;
+  } else {
+    j["motion"] = {{"frequency_hz", f}, {"amplitude_mm", X / units::kMm}, {"velocity_amplitude_mm_s", X * w / units::kMm},
+                   {"cycles", cycles}, {"ramp_cycles", ramp}, {"command", command}};
+  }
   j["stop"] = {{"reason", reason}, {"time_s", rec.size() ? rec.data(ct).back() : 0.0}};
-  j["peaks"] = {{"damper_force_kN", peak(cf) / units::kKN}, {"damper_velocity_mm_s", peak(cv) / units::kMm},
-                {"damper_stroke_mm", peak(cx) / units::kMm}};
+  j["peaks"] = {{"damper_force_kN", peak(cf) / units::kKN}, {"damper_force_N", peak(cf)},
+                {"damper_velocity_mm_s", peak(cv) / units::kMm}, {"damper_stroke_mm", peak(cx) / units::kMm}};
   if (reason == "completed") {
     j["energy_per_cycle_J"] = work;
-    j["equivalent_damping_N_s_per_m"] = work / (M_PI * w * X * X);
+    if (!triangular) j["equivalent_damping_N_s_per_m"] = work / (M_PI * w * X * X);
+  }
+  if (flat) {
+    // Steady force: mean |F| over the constant-velocity parts. Triangular: the samples of each
+    // segment between reversals (t = 0, T/4, 3T/4, ...) after the first settle_fraction of it.
+    // Sine: the samples of the full-amplitude cycles where |v| >= 0.9 of the peak velocity.
+    auto F = rec.data(cf), V = rec.data(cv), Tt = rec.data(ct);
+    double sum = 0, up = 0, down = 0;
+    long n = 0, nu = 0, nd = 0;
+    for (std::size_t k = 1; k < rec.size(); ++k) {
+      const double t = Tt[k];
+      bool use;
+      if (triangular) {
+        // Segment boundaries b_0 = 0, b_m = T/4 + (m − 1) T/2.
+        const double u = (t - 0.25 * period) / (0.5 * period);
+        const double start = u < 0 ? 0.0 : 0.25 * period + std::floor(u) * 0.5 * period;
+        // The last segment ends with the run (a quarter period: the motion stops at x = 0).
+        const double len = std::min(u < 0 ? 0.25 * period : 0.5 * period, tb.TimeOf(steps) - start);
+        use = t - start >= settle * len && t - start < len * (1 - 1e-9);
+      } else {
+        use = t >= t_ramp && std::abs(V[k]) >= 0.9 * X * w;
+      }
+      if (!use) continue;
+      sum += std::abs(F[k]);
+      ++n;
+      if (V[k] > 0) { up += F[k]; ++nu; } else { down -= F[k]; ++nd; }
+    }
+    j["damper"] = {{"model", model}, {"current_A", command},
+                   {"steady_force_N", n ? sum / n : 0.0}, {"steady_samples", n},
+                   {"steady_force_up_N", nu ? up / nu : 0.0}, {"steady_force_down_N", nd ? down / nd : 0.0}};
+    if (bmm) j["damper"]["temperature_C"] = bmm->temperature_C();
   }
   j["timing"] = {{"wall_s", wall}};
   res.exit_code = reason == "completed" ? 0 : 3;

@@ -13,8 +13,27 @@
 //   [damper]                          # as in every scenario
 //
 // x(t) = a(t) X sin(ω t), X = V/ω, a the taper; the damper integrates its substeps with the motion
-// interpolated. summary.json: peaks (force_kN, velocity_mm_s, stroke_mm), the energy dissipated
-// over the last full period, ∫F v dt (J), and the equivalent viscous damping W/(π ω X²) (N·s/m).
+// interpolated. summary.json: peaks (force_kN, force_N, velocity_mm_s, stroke_mm), the energy
+// dissipated over the last full period, ∫F v dt (J), and the equivalent viscous damping
+// W/(π ω X²) (N·s/m).
+//
+// Second layout (seed 003 Fig. 6 and 9, issue 4 contract): the motion is given at top level,
+//   kind = "characterization"
+//   motion = "triangular"              # or "sine"
+//   amplitude_m = 0.01
+//   velocity_m_s = 0.01                # or frequency_hz (exactly one); triangular: the constant
+//                                      # speed (period 4X/v); sine: the peak velocity X ω
+//   current_A = 0.4                    # coil current held (the damper command)
+//   temperature_C = 45                 # optional; needs [damper] model = "bmm"
+//   cycles = 3                         # full periods; sine also takes ramp_cycles (default 0)
+//   settle_fraction = 0.5              # part of each constant-velocity segment left out
+//   [damper]
+//   model = "bmm"
+// Triangular: x = X tri(t/T) starting at 0 upwards, T = 4X/v, reversals at T/4 + m T/2.
+// summary.json adds damper.steady_force_N = mean |F| over the constant-velocity parts (each
+// segment between reversals after its first settle_fraction; for a sine, the full-amplitude
+// samples with |v| >= 0.9 of the peak velocity), damper.steady_force_up_N / _down_N (mean F
+// over v > 0, mean −F over v < 0), and peaks.damper_force_N.
 #pragma once
 
 #include "rths/scenario/run.h"

@@ -176,15 +176,34 @@ std::string FormatSummary(const nlohmann::json& j) {
   if (j.value("kind", "hybrid") == "rotor_steady_state") return FormatRotorSteadyStateSummary(j);
   if (j.value("kind", "hybrid") == "characterization") {
     const auto& mo = j["motion"];
-    out += fmt::format("{}: damper {} alone, {} Hz sine, {:.1f} mm/s peak velocity ({:.3f} mm), {} cycles\n",
-                       j["scenario"].get<std::string>(), j["test"]["damper"].get<std::string>(),
-                       mo["frequency_hz"].get<double>(), mo["velocity_amplitude_mm_s"].get<double>(),
-                       mo["amplitude_mm"].get<double>(), mo["cycles"].get<int>());
+    if (mo.contains("type")) {  // top-level motion layout (seed 003)
+      const bool tri = mo["type"] == "triangular";
+      out += fmt::format("{}: damper {} alone, {} {}, {:.3f} mm, {:.3f} A, {} cycles\n",
+                         j["scenario"].get<std::string>(), j["test"]["damper"].get<std::string>(),
+                         tri ? fmt::format("{:.4f} m/s", mo["velocity_m_s"].get<double>())
+                             : fmt::format("{} Hz", mo["frequency_hz"].get<double>()),
+                         tri ? "triangular" : "sine", mo["amplitude_m"].get<double>() * 1e3,
+                         mo["current_A"].get<double>(), mo["cycles"].get<int>());
+    } else {
+      out += fmt::format("{}: damper {} alone, {} Hz sine, {:.1f} mm/s peak velocity ({:.3f} mm), {} cycles\n",
+                         j["scenario"].get<std::string>(), j["test"]["damper"].get<std::string>(),
+                         mo["frequency_hz"].get<double>(), mo["velocity_amplitude_mm_s"].get<double>(),
+                         mo["amplitude_mm"].get<double>(), mo["cycles"].get<int>());
+    }
     out += fmt::format("stop: {} at {:.3f} s\n", j["stop"]["reason"].get<std::string>(), j["stop"]["time_s"].get<double>());
     out += fmt::format("peak damper force [kN]    {:>8.2f}\n", j["peaks"]["damper_force_kN"].get<double>());
-    if (j.contains("energy_per_cycle_J"))
+    if (j.contains("damper")) {
+      const auto& d = j["damper"];
+      out += fmt::format("steady force [N]          {:>8.1f}   (v > 0: {:.1f}, v < 0: {:.1f}){}\n",
+                         d["steady_force_N"].get<double>(), d["steady_force_up_N"].get<double>(),
+                         d["steady_force_down_N"].get<double>(),
+                         d.contains("temperature_C") ? fmt::format("  at {:.1f} °C", d["temperature_C"].get<double>()) : "");
+    }
+    if (j.contains("equivalent_damping_N_s_per_m"))
       out += fmt::format("energy per cycle [J]      {:>8.1f}   equivalent damping [kN*s/m] {:.2f}\n",
                          j["energy_per_cycle_J"].get<double>(), j["equivalent_damping_N_s_per_m"].get<double>() / 1e3);
+    else if (j.contains("energy_per_cycle_J"))
+      out += fmt::format("energy per cycle [J]      {:>8.1f}\n", j["energy_per_cycle_J"].get<double>());
     return out;
   }
   if (j.value("kind", "hybrid") == "rotor_rtds") {

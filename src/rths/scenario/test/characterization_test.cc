@@ -7,6 +7,7 @@
 #include <fstream>
 
 #include "rths/core/error.h"
+#include "rths/dampers/bmm_damper.h"
 #include "rths/scenario/scenario.h"
 
 namespace rths::scenario {
@@ -49,6 +50,98 @@ TEST(Characterization, MotionNeedsExactlyOneAmplitude) {
                  "kind = \"characterization\"\n[motion]\nfrequency_hz = 3.5\namplitude_mm = 1\n"
                  "velocity_amplitude_mm_s = 450\n[damper]\nmodel = \"linear_viscous\"\n");
   EXPECT_THROW(RunCharacterization(LoadScenario(f), RunOptions{}), ConfigError);
+}
+
+
+// Top-level layout, triangular: a linear viscous damper at constant speed v gives exactly c v on
+// every constant-velocity sample, in both directions.
+TEST(Characterization, TriangularSteadyForceOfLinearViscousIsCV) {
+  auto f = Write("char_tri.toml",
+                 "kind = \"characterization\"\nmotion = \"triangular\"\namplitude_m = 0.01\n"
+                 "velocity_m_s = 0.02\ncurrent_A = 0\ncycles = 2\n[damper]\nmodel = \"linear_viscous\"\n"
+                 "c_N_s_per_m = 5000\n");
+  auto r = RunCharacterization(LoadScenario(f), RunOptions{});
+  ASSERT_EQ(r.summary["stop"]["reason"], "completed");
+  EXPECT_NEAR(r.summary["damper"]["steady_force_N"].get<double>(), 100.0, 1e-9);
+  EXPECT_NEAR(r.summary["damper"]["steady_force_up_N"].get<double>(), 100.0, 1e-9);
+  EXPECT_NEAR(r.summary["damper"]["steady_force_down_N"].get<double>(), 100.0, 1e-9);
+  EXPECT_NEAR(r.summary["peaks"]["damper_force_N"].get<double>(), 100.0, 1e-9);
+  // Period 4X/v = 2 s, 2 cycles; half of each constant-velocity segment: 2 s of samples.
+  EXPECT_NEAR(r.summary["damper"]["steady_samples"].get<double>(), 2000.0, 3.0);
+  EXPECT_NEAR(r.summary["motion"]["frequency_hz"].get<double>(), 0.5, 1e-12);
+}
+
+// Top-level layout, sine: mean |c v| over |v| >= 0.9 V is c V sin(θ0)/θ0, θ0 = acos(0.9).
+TEST(Characterization, SineSteadyForceOfLinearViscous) {
+  auto f = Write("char_sine.toml",
+                 "kind = \"characterization\"\nrate_hz = 2000\nmotion = \"sine\"\namplitude_m = 0.01\n"
+                 "frequency_hz = 1.0\ncycles = 4\n[damper]\nmodel = \"linear_viscous\"\nc_N_s_per_m = 5000\n");
+  auto r = RunCharacterization(LoadScenario(f), RunOptions{});
+  const double cv = 5000 * 0.01 * 2 * M_PI, t0 = std::acos(0.9);
+  EXPECT_NEAR(r.summary["damper"]["steady_force_N"].get<double>(), cv * std::sin(t0) / t0, 2e-3 * cv);
+  EXPECT_NEAR(r.summary["peaks"]["damper_force_N"].get<double>(), cv, 1e-3 * cv);
+  EXPECT_NEAR(r.summary["equivalent_damping_N_s_per_m"].get<double>(), 5000.0, 5.0);
+}
+
+// scenarios/bmm_characterization.toml (seed 003 Fig. 9 conditions): the steady force is the
+// exact steady BMM force at 0.01 m/s, F_c adding on the way out and subtracting on the way back.
+TEST(Characterization, BmmScenarioSteadyForce) {
+  auto r = RunCharacterization(LoadScenario(std::string(RTHS_SOURCE_DIR) + "/scenarios/bmm_characterization.toml"),
+                               RunOptions{});
+  ASSERT_EQ(r.summary["stop"]["reason"], "completed");
+  const auto p = dampers::Seed003BmmParams();
+  const dampers::BmmDamper d(p);
+  const auto fl = d.FluidAt(0.4);
+  const double aa = p.piston_area - p.rod_area, q = aa * 0.01;
+  const double tau = dampers::BiplasticWallStress(fl, 6 * fl.mu1 * q / (p.gap_area * p.gap));
+  const double fb = aa * 2 * tau * p.effective_length / p.gap * std::tanh(p.tanh_gain * q) +
+                    p.friction_force * std::tanh(p.friction_gain * 0.01);
+  const auto& dm = r.summary["damper"];
+  EXPECT_NEAR(dm["steady_force_N"].get<double>(), fb, 0.005 * fb);
+  EXPECT_NEAR(dm["steady_force_up_N"].get<double>(), fb + p.correction_force, 0.005 * fb);
+  EXPECT_NEAR(dm["steady_force_down_N"].get<double>(), fb - p.correction_force, 0.005 * fb);
+  EXPECT_EQ(dm["temperature_C"].get<double>(), 45.0);
+  std::printf("bmm_characterization: steady |F| %.1f N (v > 0: %.1f N); seed 003 Fig. 9: ~500 N\n",
+              dm["steady_force_N"].get<double>(), dm["steady_force_up_N"].get<double>());
+}
+
+// Issue 4 item 3 through the scenario: colder, more force (20 > 31 > 45 °C).
+TEST(Characterization, BmmTemperatureOrdersTheSteadyForce) {
+  double last = 0.0;
+  for (const char* t : {"temperature_C=45", "temperature_C=31", "temperature_C=20"}) {
+    auto r = RunCharacterization(
+        LoadScenario(std::string(RTHS_SOURCE_DIR) + "/scenarios/bmm_characterization.toml", {t, "cycles=1"}), RunOptions{});
+    const double f = r.summary["damper"]["steady_force_N"].get<double>();
+    EXPECT_GT(f, last) << t;
+    last = f;
+  }
+}
+
+TEST(Characterization, TopLevelLayoutErrorsNameTheKey) {
+  auto expect_error = [](const std::string& body, const char* key) {
+    auto f = Write("char_err.toml", "kind = \"characterization\"\namplitude_m = 0.01\n" + body);
+    try {
+      RunCharacterization(LoadScenario(f), RunOptions{});
+      ADD_FAILURE() << "no error for " << body;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  };
+  expect_error("motion = \"square\"\nvelocity_m_s = 0.01\n[damper]\nmodel = \"bmm\"\n", "'motion'");
+  expect_error("motion = \"triangular\"\nvelocity_m_s = 0.01\nfrequency_hz = 1\n[damper]\nmodel = \"bmm\"\n",
+               "frequency_hz");
+  expect_error("motion = \"sine\"\n[damper]\nmodel = \"bmm\"\n", "velocity_m_s");
+  expect_error("motion = \"triangular\"\nvelocity_m_s = 0.01\nramp_cycles = 1\n[damper]\nmodel = \"bmm\"\n",
+               "ramp_cycles");
+  expect_error("motion = \"triangular\"\nvelocity_m_s = 0.01\ntemperature_C = 20\n[damper]\nmodel = \"linear_viscous\"\n",
+               "temperature_C");
+  expect_error("motion = \"triangular\"\nvelocity_m_s = 0.01\ntemperature_C = 20\n[damper]\nmodel = \"bmm\"\n"
+               "temperature_C = 30\n", "temperature_C");
+  expect_error("motion = \"triangular\"\nvelocity_m_s = 0.01\n[damper]\nmodel = \"bmm\"\ntemperature_C = 900\n",
+               "damper.temperature_C");
+  expect_error("motion = \"triangular\"\nvelocity_m_s = 0.01\n[damper]\nmodel = \"bmm\"\ntemperature_C = \"hot\"\n",
+               "damper.temperature_C");
+  expect_error("motion = \"triangular\"\nvelocity_m_s = 0.01\nstroke = 3\n[damper]\nmodel = \"bmm\"\n", "stroke");
 }
 
 }  // namespace
