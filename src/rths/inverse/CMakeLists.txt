@@ -1,0 +1,20 @@
+# Inverse damper models (seed 003): look-up table and TF-BPNN, their training and model files.
+rths_library(NAME inverse
+  SOURCES lookup_table.cc mlp.cc tf_bpnn.cc model_file.cc
+  DEPS rths::core rths::dampers rths::compensation Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json)
+
+# train_tf_bpnn: builds data/inverse/*.json from an emulated specimen (links scenario for the
+# [damper] table; scenario is defined later, target names resolve at generate time).
+add_executable(train_tf_bpnn train_tf_bpnn_main.cc)
+target_link_libraries(train_tf_bpnn PRIVATE rths_inverse rths_scenario CLI11::CLI11)
+
+rths_test(NAME inverse_test
+  SOURCES test/lookup_table_test.cc test/mlp_test.cc test/tf_bpnn_test.cc test/model_file_test.cc
+  DEPS rths::inverse rths_scenario rths_testing)
+if(RTHS_BUILD_TESTS)
+  # The program on a small budget (writes into the build tree).
+  add_test(NAME train_tf_bpnn_small_budget
+    COMMAND train_tf_bpnn --specimen ${PROJECT_SOURCE_DIR}/data/inverse/specimen_seed003_tanh.toml
+            --out-dir ${PROJECT_BINARY_DIR}/inverse_small --epochs 2 --rows 200 --table-speeds 0.01,0.05
+            --table-currents 0,0.5,1)
+endif()

@@ -1,0 +1,111 @@
+// train_tf_bpnn — builds the two inverse models of seed 003 from an emulated specimen: the
+// TF-BPNN (tf_bpnn.h; dataset and training as in seed 003 Table 4) and the force–current–velocity
+// look-up table (lookup_table.h), and writes them as model files (model_file.h).
+//
+//   train_tf_bpnn --specimen data/inverse/specimen_seed003_tanh.toml --out-dir data/inverse
+//       [--set damper.temperature_C=45] [--epochs 200] [--rows 2000] [--seed 1]
+//       [--primary-hidden 60] [--secondary-hidden 120] [--tf-name tf_bpnn.json]
+//       [--lookup-name lookup_table.json] [--table-speeds ...] [--table-currents ...]
+//
+// The specimen file has `rate_hz` (the loop rate the models are used at), `description` and a
+// [damper] table read exactly as a scenario's (every model of docs/scenarios.md). Deterministic
+// for given options. Prints the Table 4 comparison (training / test MSE).
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+
+#include "rths/core/error.h"
+#include "rths/inverse/lookup_table.h"
+#include "rths/inverse/model_file.h"
+#include "rths/inverse/tf_bpnn.h"
+#include "rths/scenario/build.h"
+#include "rths/scenario/scenario.h"
+#include "rths/scenario/table_reader.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"Train the seed-003 TF-BPNN and build the look-up table from an emulated damper"};
+  std::string specimen = "data/inverse/specimen_seed003_tanh.toml", out_dir = "data/inverse";
+  std::string tf_name = "tf_bpnn.json", lookup_name = "lookup_table.json";
+  std::vector<std::string> sets;
+  rths::inverse::TfBpnnDatasetSpec ds;
+  rths::inverse::TfBpnnTrainingOptions to;
+  rths::inverse::ForceTableSpec ts;
+  app.add_option("--specimen", specimen, "Specimen file: rate_hz and a [damper] table");
+  app.add_option("--out-dir", out_dir, "Directory the model files are written to");
+  app.add_option("--tf-name", tf_name, "TF-BPNN file name");
+  app.add_option("--lookup-name", lookup_name, "Look-up table file name");
+  app.add_option("--set", sets, "Specimen override key=value (e.g. damper.temperature_C=45); repeatable");
+  app.add_option("--epochs", to.lm.epochs, "LM-BR epochs per network (seed: 200)")->check(CLI::Range(1, 100000));
+  app.add_option("--rows", ds.rows, "Dataset rows (seed: 2000)")->check(CLI::Range(10, 1000000));
+  app.add_option("--seed", ds.seed, "Seed of the current noise, the row draw and the weights");
+  app.add_option("--primary-hidden", to.primary_hidden, "Primary network neurons (seed: 60)")->check(CLI::Range(1, 4096));
+  app.add_option("--secondary-hidden", to.secondary_hidden, "F_max/F_min network neurons (seed: 120)")
+      ->check(CLI::Range(1, 4096));
+  app.add_option("--h-time-constant", ds.time_constant_s, "T of H(s) = e^(-delay s)/(T s + 1) in s (seed: 0.00956)")
+      ->check(CLI::Range(1e-6, 10.0));
+  app.add_option("--h-delay", ds.delay_s, "Delay of H(s) in s (seed: 0.005)")->check(CLI::Range(0.0, 10.0));
+  app.add_option("--table-speeds", ts.speeds, "Look-up table velocity magnitudes (m/s)")->delimiter(',');
+  app.add_option("--table-currents", ts.currents, "Look-up table currents (A)")->delimiter(',');
+  CLI11_PARSE(app, argc, argv);
+  try {
+    namespace sc = rths::scenario;
+    auto s = sc::LoadScenario(specimen, sets);
+    sc::TableReader r(&s.root, s.path, "");
+    const std::string description = r.String("description", "");
+    r.String("name", "");
+    const double rate = r.Number("rate_hz", 1000.0, 100.0, 100000.0);
+    std::string model;
+    int substeps = 1;
+    auto damper = sc::BuildDamper(s, r.Sub("damper"), &model, &substeps);
+    r.CheckUnknown();
+    ds.dt = ts.dt = 1.0 / rate;
+    ds.substeps = ts.substeps = substeps;
+    to.lm.seed = ds.seed;
+    ds.Validate(specimen);
+    ts.Validate(specimen);
+    std::filesystem::create_directories(out_dir);
+    const std::string overrides = s.overrides.empty() ? "" : fmt::format(" with --set {}", fmt::join(s.overrides, " "));
+    auto t0 = std::chrono::steady_clock::now();
+
+    // Look-up table.
+    auto table = rths::inverse::CharacterizeForceTable(*damper, ts);
+    const std::string lookup_path = (std::filesystem::path(out_dir) / lookup_name).string();
+    rths::inverse::SaveLookupTable(
+        lookup_path, table,
+        fmt::format("Built by train_tf_bpnn from {}{} (damper \"{}\", {}): steady force of {:g} Hz triangular "
+                    "runs at {} speeds x {} currents",
+                    specimen, overrides, model, description, ts.frequency_hz, ts.speeds.size(), ts.currents.size()));
+    std::cout << "written: " << lookup_path << "\n";
+
+    // TF-BPNN.
+    auto data = rths::inverse::GenerateTfBpnnDataset(*damper, ds);
+    auto net = rths::inverse::TrainTfBpnn(data, ds, to, [](std::string_view name, int e, double mse, double g) {
+      if (e % 20 == 0) std::cerr << fmt::format("{:>8} epoch {:4d}: train MSE {:.6g}, gamma {:.1f}\n", name, e, mse, g);
+    });
+    net.description = fmt::format("Built by train_tf_bpnn from {}{} ({}). {}", specimen, overrides, description,
+                                  net.description);
+    const std::string tf_path = (std::filesystem::path(out_dir) / tf_name).string();
+    rths::inverse::SaveTfBpnnModel(tf_path, net);
+    const auto& m = net.metrics;
+    double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::cout << fmt::format("{:<22}{:>14}{:>14}{:>14}{:>14}\n", "network (rows)", "train MSE", "test MSE",
+                             "Table 4 train", "Table 4 test");
+    std::cout << fmt::format("{:<22}{:>14.3g}{:>14.3g}{:>14}{:>14}\n",
+                             fmt::format("primary [A^2] ({}/{})", m.train_rows, m.test_rows), m.primary_train_mse_A2,
+                             m.primary_test_mse_A2, "0.0008", "0.0011");
+    std::cout << fmt::format("{:<22}{:>14.3g}{:>14.3g}{:>14}{:>14}\n", "F_max [N^2]", m.f_max_train_mse_N2,
+                             m.f_max_test_mse_N2, "15.7", "26.5");
+    std::cout << fmt::format("{:<22}{:>14.3g}{:>14.3g}{:>14}{:>14}\n", "F_min [N^2]", m.f_min_train_mse_N2,
+                             m.f_min_test_mse_N2, "1", "1.5");
+    std::cout << fmt::format("effective parameters gamma: primary {:.1f}, F_max {:.1f}, F_min {:.1f}; {:.1f} s\n",
+                             m.primary_gamma, m.f_max_gamma, m.f_min_gamma, wall);
+    std::cout << "written: " << tf_path << "\n";
+  } catch (const rths::ConfigError& e) {
+    std::cerr << "train_tf_bpnn: error: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}
