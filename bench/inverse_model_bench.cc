@@ -36,8 +36,6 @@ void Run(benchmark::State& state, const char* file) {
     sink += inv->Current(fd, im, fm, v);
     benchmark::DoNotOptimize(sink);
   }
-  state.counters["us_per_step"] = benchmark::Counter(static_cast<double>(state.iterations()) * 1e-6,
-                                                     benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
 void BM_InverseStep_TfBpnn(benchmark::State& s) { Run(s, "tf_bpnn.json"); }
