@@ -1,0 +1,110 @@
+// rths control: the fuzzy PI current controller of seed 003 (Sec. 3.3, Fig. 10a) and the current
+// loop it closes around the damper coil.
+//
+// Gains (seed 003): "the final control parameters are determined by the sum of constant terms
+// (P, I) and variable adjustments (ΔP, ΔI). P is set to 15, and I is set to 10."
+//   K_P = P + ΔP,   K_I = I + ΔI,     ΔP, ΔI ∈ [0, 10].
+// Fuzzy scheduler (Mamdani, one input, two outputs):
+//   input   x = min(|i_c − i_m| / e_range, 1)   ("absolute error ... normalized to [0, 1]");
+//           three uniformly distributed triangular sets on [0, 1]:
+//           Z: peak 0 (zero at 0.5), M: peak 0.5 (zero at 0 and 1), B: peak 1 (zero at 0.5);
+//   outputs three uniformly distributed Gaussian sets on [0, Δmax]: centres 0, Δmax/2, Δmax,
+//           σ = (Δmax/2) / (2 √(2 ln 2)) (neighbours cross at 0.5) unless given;
+//   rules   Z → ΔP Z, ΔI B;   M → ΔP M, ΔI M;   B → ΔP B, ΔI Z             (seed 003);
+//   Mamdani min implication, max aggregation, centroid defuzzification on a uniform grid of
+//   `defuzz_points` over [0, Δmax] (trapezoidal rule).
+// Properties used by the tests: ΔP(0.5) = ΔI(0.5) = Δmax/2; ΔI(x) = Δmax − ΔP(x) (the ΔI rules
+// are the ΔP rules reflected, with Δmax_P = Δmax_I); ΔP(1 − x) = Δmax − ΔP(x); ΔP(0) is the
+// centroid of the Gaussian at 0 truncated to [0, Δmax].
+//
+// PI law. The seed gives the gains without units. Our reading (an interpretation, documented in
+// docs/dampers.md): the error is normalized like the fuzzy input, e_n = (i_c − i_m) / e_range,
+// and the output is the PWM duty d ∈ [d_min, 1] of a bridge fed by V_s, so V = d V_s:
+//   d = K_P e_n + z,   z_k = z_{k−1} + K_I T_s e_n,k    (z in duty; time in s)
+// The integral is accumulated with the gain of the moment (no bump when K_I changes) and is
+// frozen while the output is saturated in the direction of the error (conditional integration,
+// anti-windup); z is kept within [d_min, 1]. The controller runs at its own sample period T_s
+// (default 0.1 ms, a current driver's rate; the loop step of the test is an integer multiple).
+// With the default coil (dampers/coil.h: R = 5 Ω, L = 0.1 H) and V_s = 12 V, K_P = 15 puts the
+// unsaturated loop pole near (K_P V_s/e_range + R)/L ≈ 1.85e3 1/s (τ ≈ 0.5 ms) and a 0.4 A step
+// saturates the output until the error drops below e_range/K_P (≈ 60 mA).
+//
+// CurrentLoop: controller + Coil, advanced by one loop step h = n T_s (n substeps, the voltage
+// held over each). The measured current is the coil current (an ideal current sensor).
+// Update()/Advance() allocate nothing and never throw.
+#pragma once
+
+#include <array>
+#include <string_view>
+#include <utility>
+
+#include "rths/dampers/coil.h"
+
+namespace rths::control {
+
+struct FuzzyPiCurrentParams {
+  double p = 15.0;               // P (duty per normalized error)
+  double i = 10.0;               // I (duty per normalized error second)
+  double delta_p_max = 10.0;     // ΔP universe [0, Δmax_P]
+  double delta_i_max = 10.0;     // ΔI universe [0, Δmax_I]
+  double error_range = 1.0;      // e_range (A): normalizes |e| (the seed's 0–1 A current range)
+  double supply_voltage = 12.0;  // V_s (V)
+  double min_duty = -1.0;        // d_min: −1 bridge (can drive the current down), 0 unipolar
+  double sample_time = 1e-4;     // T_s (s)
+  double output_sigma = 0.0;     // σ of the output sets as a fraction of Δmax; 0: the default
+  int defuzz_points = 201;       // centroid grid, 11..1001
+
+  void Validate(std::string_view file = {}, std::string_view prefix = "current_controller") const;
+};
+
+class FuzzyPiCurrentController {
+ public:
+  static constexpr int kMaxDefuzzPoints = 1001;
+
+  explicit FuzzyPiCurrentController(const FuzzyPiCurrentParams& params);  // validates
+
+  void Reset() noexcept;
+  // One controller sample: returns the coil voltage (V) to hold over the next T_s.
+  double Update(double commanded_current, double measured_current) noexcept;
+
+  // The fuzzy scheduler at normalized error x ∈ [0, 1] (clipped): (ΔP, ΔI).
+  std::pair<double, double> Schedule(double x) const noexcept;
+
+  const FuzzyPiCurrentParams& params() const { return params_; }
+  double delta_p() const { return delta_p_; }
+  double delta_i() const { return delta_i_; }
+  double duty() const { return duty_; }
+  double integrator() const { return z_; }
+
+ private:
+  // Centroid of max_r min(w_r, G_r(y)) over the grid for a universe [0, dmax].
+  double Defuzzify(const std::array<double, 3>& weights, double dmax) const noexcept;
+
+  FuzzyPiCurrentParams params_;
+  double sigma_frac_;
+  double delta_p_ = 0.0, delta_i_ = 0.0, duty_ = 0.0, z_ = 0.0;
+};
+
+class CurrentLoop {
+ public:
+  // h: the loop step (s), an integer multiple of params.sample_time (ConfigError otherwise).
+  CurrentLoop(const FuzzyPiCurrentParams& controller, const dampers::CoilParams& coil, double h);
+
+  void Reset() noexcept;
+  // Advances one loop step with the commanded current (A) held. Returns the measured current
+  // at the end of the step.
+  double Advance(double commanded_current) noexcept;
+
+  double current() const { return coil_.current(); }
+  double voltage() const { return voltage_; }
+  int substeps() const { return substeps_; }
+  const FuzzyPiCurrentController& controller() const { return controller_; }
+
+ private:
+  FuzzyPiCurrentController controller_;
+  dampers::Coil coil_;
+  int substeps_;
+  double voltage_ = 0.0;
+};
+
+}  // namespace rths::control
