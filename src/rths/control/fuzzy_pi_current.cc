@@ -49,6 +49,20 @@ FuzzyPiCurrentController::FuzzyPiCurrentController(const FuzzyPiCurrentParams& p
     : params_(params) {
   params_.Validate();
   sigma_frac_ = params_.output_sigma > 0.0 ? params_.output_sigma : kDefaultSigmaFrac;
+  const int n = params_.defuzz_points;
+  auto tabulate = [&](double dmax, std::vector<double>& g) {
+    g.assign(3 * n, 0.0);
+    if (dmax <= 0.0) return;
+    const double sigma = sigma_frac_ * dmax, centres[3] = {0.0, 0.5 * dmax, dmax};
+    for (int r = 0; r < 3; ++r) {
+      for (int k = 0; k < n; ++k) {
+        const double d = dmax * k / (n - 1) - centres[r];
+        g[r * n + k] = std::exp(-d * d / (2.0 * sigma * sigma));
+      }
+    }
+  };
+  tabulate(params_.delta_p_max, gauss_p_);
+  tabulate(params_.delta_i_max, gauss_i_);
   Reset();
 }
 
@@ -57,26 +71,19 @@ void FuzzyPiCurrentController::Reset() noexcept {
 }
 
 double FuzzyPiCurrentController::Defuzzify(const std::array<double, 3>& w,
+                                           const std::vector<double>& g,
                                            double dmax) const noexcept {
   if (dmax <= 0.0) return 0.0;
   const int n = params_.defuzz_points;
-  const double sigma = sigma_frac_ * dmax;
-  const double inv2s2 = 1.0 / (2.0 * sigma * sigma);
-  const double centres[3] = {0.0, 0.5 * dmax, dmax};
   double num = 0.0, den = 0.0;
   for (int k = 0; k < n; ++k) {
-    const double y = dmax * k / (n - 1);
     double mu = 0.0;
-    for (int r = 0; r < 3; ++r) {
-      if (w[r] <= 0.0) continue;
-      const double d = y - centres[r];
-      mu = std::max(mu, std::min(w[r], std::exp(-d * d * inv2s2)));
-    }
+    for (int r = 0; r < 3; ++r) mu = std::max(mu, std::min(w[r], g[r * n + k]));
     const double trap = (k == 0 || k == n - 1) ? 0.5 : 1.0;
-    num += trap * mu * y;
+    num += trap * mu * k;
     den += trap * mu;
   }
-  return den > 0.0 ? num / den : 0.5 * dmax;
+  return den > 0.0 ? dmax * num / (den * (n - 1)) : 0.5 * dmax;
 }
 
 std::pair<double, double> FuzzyPiCurrentController::Schedule(double x) const noexcept {
@@ -86,8 +93,8 @@ std::pair<double, double> FuzzyPiCurrentController::Schedule(double x) const noe
   const double m = std::max(0.0, 1.0 - std::abs(2.0 * x - 1.0));
   const double b = std::max(0.0, 2.0 * x - 1.0);
   // ΔP: Z→Z, M→M, B→B.   ΔI: Z→B, M→M, B→Z.
-  const double dp = Defuzzify({z, m, b}, params_.delta_p_max);
-  const double di = Defuzzify({b, m, z}, params_.delta_i_max);
+  const double dp = Defuzzify({z, m, b}, gauss_p_, params_.delta_p_max);
+  const double di = Defuzzify({b, m, z}, gauss_i_, params_.delta_i_max);
   return {dp, di};
 }
 

@@ -12,7 +12,8 @@
 //           σ = (Δmax/2) / (2 √(2 ln 2)) (neighbours cross at 0.5) unless given;
 //   rules   Z → ΔP Z, ΔI B;   M → ΔP M, ΔI M;   B → ΔP B, ΔI Z             (seed 003);
 //   Mamdani min implication, max aggregation, centroid defuzzification on a uniform grid of
-//   `defuzz_points` over [0, Δmax] (trapezoidal rule).
+//   `defuzz_points` over [0, Δmax] (trapezoidal rule; the Gaussians are tabulated on the grid
+//   at construction, so a step evaluates no exponential).
 // Properties used by the tests: ΔP(0.5) = ΔI(0.5) = Δmax/2; ΔI(x) = Δmax − ΔP(x) (the ΔI rules
 // are the ΔP rules reflected, with Δmax_P = Δmax_I); ΔP(1 − x) = Δmax − ΔP(x); ΔP(0) is the
 // centroid of the Gaussian at 0 truncated to [0, Δmax].
@@ -37,6 +38,7 @@
 #include <array>
 #include <string_view>
 #include <utility>
+#include <vector>
 
 #include "rths/dampers/coil.h"
 
@@ -77,11 +79,14 @@ class FuzzyPiCurrentController {
   double integrator() const { return z_; }
 
  private:
-  // Centroid of max_r min(w_r, G_r(y)) over the grid for a universe [0, dmax].
-  double Defuzzify(const std::array<double, 3>& weights, double dmax) const noexcept;
+  // Centroid of max_r min(w_r, G_r(y)) over the grid y_k = dmax k/(n−1); g holds G_r(y_k) at
+  // index r n + k (precomputed at construction).
+  double Defuzzify(const std::array<double, 3>& weights, const std::vector<double>& g,
+                   double dmax) const noexcept;
 
   FuzzyPiCurrentParams params_;
   double sigma_frac_;
+  std::vector<double> gauss_p_, gauss_i_;  // output membership values on the grid
   double delta_p_ = 0.0, delta_i_ = 0.0, duty_ = 0.0, z_ = 0.0;
 };
 
