@@ -79,6 +79,8 @@ TEST(TrackIrregularity, FilteredVarianceMatchesFilteredIntegral) {
   const double ref = LogSimpson(integrand, kOmMin, kOmMax);
   const TrackIrregularity r = SynthesizeAlignment(s);
   EXPECT_NEAR(r.ensemble_variance / ref, 1.0, 1e-3);
+  std::printf("filtered: ensemble / integral = %.5f, sample / integral = %.4f\n",
+              r.ensemble_variance / ref, Variance(r.y_r) / ref);
   EXPECT_NEAR(Variance(r.y_r) / ref, 1.0, 0.05);
   // The filter removes only the short-wavelength tail: < 0.5 % of the variance.
   EXPECT_GT(ref / AlignmentBandVariance(s), 0.995);
