@@ -1,15 +1,19 @@
 // Seed 003 HIL cycle, per 1 ms step (the seed's budget is 1 ms for "sensor signal sampling,
 // control algorithm calculation, inverse model calculation"): the parts built so far, each and
 // together — the skyhook (accelerometer integration + Eq. 20), the fuzzy PI current loop at its
-// 0.1 ms rate (10 controller samples + coil per loop step), and the half-vehicle step (Eq. 19).
-// The inverse model (issue 4 item 5) is not included here.
+// 0.1 ms rate (10 controller samples + coil per loop step), and the half-vehicle step (Eq. 19);
+// BM_ControlCycle/<model> is the whole controller-side cycle with the committed inverse models
+// (data/inverse/): skyhook → inverse model → current loop (the vehicle step excluded: in the
+// HIL it is the numerical substructure; BM_FullCycle/<model> includes it).
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 
 #include "rths/control/fuzzy_pi_current.h"
 #include "rths/control/skyhook.h"
+#include "rths/inverse/model_file.h"
 #include "rths/structures/rail_vehicle.h"
 
 namespace {
@@ -67,6 +71,41 @@ void BM_SkyhookCurrentLoopVehicleStep(benchmark::State& state) {
   }
 }
 BENCHMARK(BM_SkyhookCurrentLoopVehicleStep);
+
+// Skyhook → inverse model (measured current and force as the HIL feeds them) → current loop,
+// with or without the vehicle step.
+void Cycle(benchmark::State& state, const char* file, bool vehicle) {
+  auto inv = rths::inverse::LoadInverseModel(std::string(RTHS_SOURCE_DIR) + "/data/inverse/" + file, kDt);
+  rths::control::Skyhook sky(rths::control::SkyhookParams{}, kDt);
+  rths::control::CurrentLoop loop(rths::control::FuzzyPiCurrentParams{},
+                                  rths::dampers::CoilParams{}, kDt);
+  rths::structures::RailVehicleLateral car(rths::structures::Seed003RailVehicle(), kDt);
+  int k = 0;
+  double i = 0.0, f_meas = 0.0;
+  for (auto _ : state) {
+    const double y = 0.004 * std::sin(0.01 * k), y1 = 0.004 * std::sin(0.01 * (k + 1));
+    double a = Accel(k);
+    if (vehicle) {
+      car.Step(y, y1, -f_meas, -f_meas);
+      a = car.carbody_acceleration();
+    }
+    sky.Update(a);
+    const double v = 0.05 * std::cos(0.01 * k);
+    const double i_cmd = inv->Current(sky.desired_rod_force(), i, f_meas, v);
+    i = loop.Advance(i_cmd);
+    f_meas = 400.0 * i * (v > 0 ? 1.0 : -1.0);  // a stand-in specimen reading
+    ++k;
+    benchmark::DoNotOptimize(i);
+  }
+}
+void BM_ControlCycle_TfBpnn(benchmark::State& s) { Cycle(s, "tf_bpnn.json", false); }
+void BM_ControlCycle_Lookup(benchmark::State& s) { Cycle(s, "lookup_table.json", false); }
+void BM_FullCycle_TfBpnn(benchmark::State& s) { Cycle(s, "tf_bpnn.json", true); }
+void BM_FullCycle_Lookup(benchmark::State& s) { Cycle(s, "lookup_table.json", true); }
+BENCHMARK(BM_ControlCycle_TfBpnn);
+BENCHMARK(BM_ControlCycle_Lookup);
+BENCHMARK(BM_FullCycle_TfBpnn);
+BENCHMARK(BM_FullCycle_Lookup);
 
 }  // namespace
 
