@@ -13,6 +13,7 @@
 #include "rths/core/units.h"
 #include "rths/runtime/signal_files.h"
 #include "rths/scenario/characterization.h"
+#include "rths/scenario/rail_hil.h"
 #include "rths/scenario/rotor_rtds.h"
 #include "rths/scenario/rotor_steady_state.h"
 #include "rths/scenario/table_reader.h"
@@ -69,6 +70,7 @@ nlohmann::json Tracking(const Recording& rec, const Recording* reference, int fl
 RunResult RunScenario(const Scenario& s, const RunOptions& o) {
   if (IsCharacterization(s)) return RunCharacterization(s, o);
   if (IsRotorRtds(s)) return RunRotorRtds(s, o);
+  if (IsRailHil(s)) return RunRailHil(s, o);
   if (IsRotorSteadyState(s)) return RunRotorSteadyState(s, o);
   return RunScenario(s, BuildTest(s), o);
 }
@@ -204,6 +206,26 @@ std::string FormatSummary(const nlohmann::json& j) {
                          j["energy_per_cycle_J"].get<double>(), j["equivalent_damping_N_s_per_m"].get<double>() / 1e3);
     else if (j.contains("energy_per_cycle_J"))
       out += fmt::format("energy per cycle [J]      {:>8.1f}\n", j["energy_per_cycle_J"].get<double>());
+    return out;
+  }
+  if (j.value("kind", "hybrid") == "rail_hil") {
+    auto d = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : std::nan(""); };
+    const auto& t = j["tracking"];
+    const auto& c = j["carbody"];
+    out += fmt::format("{}: rail-vehicle HIL, specimen {} at {:.1f} °C, inverse {}, {} Hz, {:.2f} s\n",
+                       j["scenario"].get<std::string>(), j["test"]["specimen"].get<std::string>(),
+                       j["temperature_C"].get<double>(), j["inverse"].get<std::string>(), j["rate_hz"].get<double>(),
+                       j["duration_s"].get<double>());
+    out += fmt::format("stop: {} at {:.3f} s\n", j["stop"]["reason"].get<std::string>(), j["stop"]["time_s"].get<double>());
+    out += fmt::format("tracking from {:.1f} s: kappa {:.3f} (seed 003 Table 5: {}), RMSE {:.1f} N (damper side)\n",
+                       t["window_start_s"].get<double>(), d(t["kappa"]),
+                       t["seed_003_kappa"].is_number() ? fmt::format("{:.3f}", d(t["seed_003_kappa"])) : "--", d(t["rmse_N"]));
+    out += fmt::format("force rms: desired {:.1f} N, measured {:.1f} N; peaks: desired {:.1f} N, measured {:.1f} N, current {:.3f} A\n",
+                       d(t["desired_force_rms_N"]), d(t["measured_force_rms_N"]), j["peaks"]["desired_force_N"].get<double>(),
+                       j["peaks"]["measured_force_N"].get<double>(), j["peaks"]["current_A"].get<double>());
+    out += fmt::format("carbody rms: velocity {:.2f} mm/s (estimate {:.2f} mm/s), acceleration {:.4f} m/s^2\n",
+                       d(c["velocity_rms_m_s"]) * 1e3, d(c["velocity_estimate_rms_m_s"]) * 1e3, d(c["acceleration_rms_m_s2"]));
+    out += fmt::format("compute: {:.3f} s wall\n", j["timing"]["wall_s"].get<double>());
     return out;
   }
   if (j.value("kind", "hybrid") == "rotor_rtds") {

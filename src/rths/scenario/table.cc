@@ -8,6 +8,7 @@
 #include <map>
 
 #include "rths/core/error.h"
+#include "rths/scenario/rail_hil.h"
 
 namespace rths::scenario {
 namespace {
@@ -63,6 +64,8 @@ Vary ParseVary(const std::string& arg) {
 TableResult RunTable(const std::string& path, const std::vector<Vary>& varies,
                      const std::vector<std::string>& common, const TableOptions& o) {
   namespace fs = std::filesystem;
+  // The rail-vehicle HIL kind has its own layout (seed 003 Table 5: kappa and RMSE per variant).
+  if (IsRailHil(LoadScenario(path, common))) return RunRailHilTable(path, varies, common, o);
   // Cross product of the varied values.
   std::vector<std::vector<std::pair<std::string, std::string>>> variants{{}};
   for (const auto& v : varies) {

@@ -1,0 +1,365 @@
+#include "rths/scenario/rail_hil.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numbers>
+
+#include "rths/actuators/first_order_delay_actuator.h"
+#include "rths/core/error.h"
+#include "rths/excitation/track_irregularity.h"
+#include "rths/inverse/model_file.h"
+#include "rths/runtime/signal_files.h"
+#include "rths/scenario/build.h"
+#include "rths/scenario/table_reader.h"
+
+namespace rths::scenario {
+namespace fs = std::filesystem;
+namespace {
+
+std::string Resolve(const Scenario& s, const std::string& name) {
+  fs::path p(name);
+  if (p.is_absolute()) return p.string();
+  return (fs::path(s.dir) / p).lexically_normal().string();
+}
+
+double Rms(std::span<const double> x, std::size_t i0) {
+  if (x.size() <= i0) return std::nan("");
+  double s = 0;
+  for (std::size_t i = i0; i < x.size(); ++i) s += x[i] * x[i];
+  return std::sqrt(s / static_cast<double>(x.size() - i0));
+}
+
+double PeakAbs(std::span<const double> x) {
+  double m = 0;
+  for (double v : x) m = std::max(m, std::abs(v));
+  return m;
+}
+
+// Seed 003 Table 5 (κ at 45, 31, 20 °C).
+double SeedKappa(const std::string& inverse, double t) {
+  const std::map<int, double> lookup{{45, 0.786}, {31, 0.751}, {20, 0.709}};
+  const std::map<int, double> tf{{45, 0.861}, {31, 0.856}, {20, 0.857}};
+  const auto& m = inverse == "lookup" ? lookup : tf;
+  auto it = m.find(static_cast<int>(std::lround(t)));
+  return it != m.end() && std::abs(t - it->first) < 1e-9 ? it->second : std::nan("");
+}
+
+}  // namespace
+
+bool IsRailHil(const Scenario& s) {
+  auto k = s.root["kind"].value<std::string>();
+  return k && *k == "rail_hil";
+}
+
+RailHilSetup ReadRailHil(const Scenario& scen) {
+  RailHilSetup c;
+  c.scenario = scen;
+  Scenario& s = c.scenario;
+  TableReader r(&s.root, s.path, "");
+  r.String("name", "");
+  r.String("description", "");
+  r.String("kind", "rail_hil", {"rail_hil"});
+  c.rate_hz = r.Number("rate_hz", 1000.0, 100.0, 100000.0);
+  c.duration_s = r.Number("duration_s", 30.0, 1e-2, 36000.0);
+  c.settle_s = r.Number("settle_s", 2.0, 0.0, 36000.0);
+  if (c.settle_s >= c.duration_s)
+    throw ConfigError::At(s.path, "settle_s", fmt::format("{}", c.settle_s),
+                          fmt::format("must be below duration_s ({})", c.duration_s));
+  c.inverse = r.String("inverse", "tf_bpnn", {"lookup", "tf_bpnn"});
+  const std::string lookup_file = r.String("lookup_model", "../data/inverse/lookup_table.json");
+  const std::string tf_file = r.String("tf_bpnn_model", "../data/inverse/tf_bpnn.json");
+  const std::string key = c.inverse == "lookup" ? "lookup_model" : "tf_bpnn_model";
+  const std::string& file = c.inverse == "lookup" ? lookup_file : tf_file;
+  c.inverse_file = Resolve(s, file);
+  if (!fs::exists(c.inverse_file))
+    throw ConfigError::At(s.path, key, fmt::format("\"{}\"", file),
+                          fmt::format("model file not found (looked for {})", c.inverse_file));
+  c.temperature_C = r.Number("temperature_C", 45.0, -40.0, 120.0);
+
+  // Specimen: [damper], default the BMM; the top-level temperature_C is its fluid temperature.
+  {
+    auto* t = s.root["damper"].as_table();
+    if (!t) {
+      if (s.root.contains("damper"))
+        throw ConfigError::At(s.path, "damper", "(not a table)", "must be a table");
+      s.root.insert("damper", toml::table{});
+      t = s.root["damper"].as_table();
+    }
+    if (!t->contains("model")) t->insert("model", "bmm");
+    const auto model = (*t)["model"].value<std::string>();
+    if (t->contains("temperature_C"))
+      throw ConfigError::At(s.path, "damper.temperature_C", "(set)",
+                            "use the top-level temperature_C of a rail_hil scenario");
+    if (model && *model == "bmm") {
+      t->insert_or_assign("temperature_C", c.temperature_C);
+    } else if (r.Has("temperature_C")) {
+      throw ConfigError::At(s.path, "temperature_C", fmt::format("{}", c.temperature_C),
+                            fmt::format("only the bmm specimen has a temperature (damper.model = \"{}\")",
+                                        model.value_or("?")));
+    }
+    BuildDamper(s, TableReader(t, s.path, "damper"), &c.specimen_model, &c.specimen_substeps);
+    r.Accept("damper");
+  }
+
+  auto tr = r.Sub("track");
+  c.track_input = tr.String("input", "sweep", {"sweep", "fra"});
+  c.sweep_f0_hz = tr.Number("f0_hz", 1.5, 0.0, 1000.0);
+  c.sweep_f1_hz = tr.Number("f1_hz", 2.0, 0.0, 1000.0);
+  c.sweep_amplitude_m = tr.Number("amplitude_mm", 4.0, 0.0, 1000.0) * 1e-3;
+  c.fra.seed = static_cast<std::uint64_t>(tr.Integer("seed", 1, 0, std::int64_t{1} << 53));
+  c.fra.lowpass_hz = tr.Number("lowpass_hz", 15.0, 0.0, 1e4);
+  tr.CheckUnknown();
+
+  auto ve = r.Sub("vehicle");
+  c.vehicle = structures::Seed003RailVehicle();
+  c.vehicle.speed = ve.Number("speed_km_h", 150.0, 1e-3, 1000.0) / 3.6;
+  c.vehicle.force_scale = ve.Number("force_scale", 6.0, 0.0, 1e6);
+  ve.CheckUnknown();
+  c.vehicle.Validate(s.path, "vehicle");
+
+  auto sk = r.Sub("skyhook");
+  c.skyhook.c_sky = sk.Number("c_sky_N_s_per_m", 7e4, 0.0, 1e9);
+  c.skyhook.highpass_hz = sk.Number("highpass_hz", 0.05, 1e-6, 1e3);
+  c.skyhook.highpass_order = static_cast<int>(sk.Integer("highpass_order", 2, 1, 2));
+  c.skyhook.max_force = sk.Number("max_force_N", 0.0, 0.0, 1e9);
+  sk.CheckUnknown();
+  c.skyhook.Validate(s.path, "skyhook");
+
+  auto sv = r.Sub("servo");
+  c.servo_model = sv.String("model", "first_order_delay", {"first_order_delay", "none"});
+  c.servo_tau_s = sv.Number("tau_ms", 5.0, 1e-3, 1e4) * 1e-3;
+  c.servo_delay_s = sv.Number("delay_ms", 2.0, 0.0, 1e4) * 1e-3;
+  sv.CheckUnknown();
+
+  auto se = r.Sub("sensors");
+  c.load_cell_noise_N = se.Number("load_cell_noise_N", 1.0, 0.0, 1e6);
+  c.accelerometer_noise_m_s2 = se.Number("accelerometer_noise_m_s2", 0.005, 0.0, 1e3);
+  c.noise_seed = static_cast<std::uint64_t>(se.Integer("seed", 1, 0, std::int64_t{1} << 53));
+  se.CheckUnknown();
+
+  auto cc = r.Sub("current_controller");
+  c.current_controller.supply_voltage = cc.Number("supply_V", c.current_controller.supply_voltage, 1e-3, 1e4);
+  c.current_controller.min_duty = cc.Number("min_duty", c.current_controller.min_duty, -1.0, 0.0);
+  cc.CheckUnknown();
+  c.current_controller.Validate(s.path, "current_controller");
+  auto co = r.Sub("coil");
+  c.coil.resistance = co.Number("resistance_ohm", c.coil.resistance, 1e-6, 1e6);
+  c.coil.inductance = co.Number("inductance_H", c.coil.inductance, 1e-9, 1e3);
+  co.CheckUnknown();
+  r.CheckUnknown();
+  // Everything that can fail is checked here: the inverse model file and the loop parts.
+  (void)c.MakeParts();
+  return c;
+}
+
+hybrid::RailHilParts RailHilSetup::MakeParts() const {
+  const double dt = 1.0 / rate_hz;
+  const auto steps = static_cast<Tick>(std::llround(duration_s * rate_hz));
+  hybrid::RailHilParts p;
+  p.vehicle = std::make_unique<structures::RailVehicleLateral>(vehicle, dt);
+  p.track.resize(static_cast<std::size_t>(steps) + 1);
+  if (track_input == "sweep") {
+    const double T = duration_s;
+    for (std::size_t i = 0; i < p.track.size(); ++i) {
+      const double t = dt * static_cast<double>(i);
+      p.track[i] = sweep_amplitude_m *
+                   std::sin(2 * std::numbers::pi * (sweep_f0_hz * t + 0.5 * (sweep_f1_hz - sweep_f0_hz) * t * t / T));
+    }
+  } else {
+    auto spec = fra;
+    spec.dt = dt;
+    spec.duration = duration_s;
+    spec.speed = vehicle.speed;
+    auto tr = excitation::SynthesizeAlignment(spec);
+    for (std::size_t i = 0; i < p.track.size(); ++i) p.track[i] = i < tr.y_r.size() ? tr.y_r[i] : 0.0;
+  }
+  if (servo_model == "first_order_delay") {
+    actuators::FirstOrderDelayActuator::Params sp;
+    sp.tau = servo_tau_s;
+    sp.delay = servo_delay_s;
+    p.servo = std::make_unique<actuators::FirstOrderDelayActuator>(sp, dt);
+  }
+  std::string model;
+  p.specimen = BuildDamper(scenario, TableReader(scenario.root["damper"].as_table(), scenario.path, "damper"), &model,
+                           &p.specimen_substeps);
+  actuators::LoadCellParams lc;
+  lc.sensor.noise_sigma = load_cell_noise_N;
+  lc.sensor.seed = noise_seed;
+  p.load_cell = std::make_unique<actuators::LoadCell>(lc);
+  actuators::SensorParams acc;
+  acc.noise_sigma = accelerometer_noise_m_s2;
+  acc.seed = noise_seed + 1;
+  p.accelerometer = std::make_unique<actuators::DisplacementSensor>(acc);
+  p.skyhook = std::make_unique<control::Skyhook>(skyhook, dt);
+  p.inverse = inverse::LoadInverseModel(inverse_file, dt);
+  if (p.inverse->name() != inverse)
+    throw ConfigError::At(scenario.path, inverse == "lookup" ? "lookup_model" : "tf_bpnn_model",
+                          fmt::format("\"{}\"", inverse_file),
+                          fmt::format("holds a {} model, not {}", p.inverse->name(), inverse));
+  p.current_loop = std::make_unique<control::CurrentLoop>(current_controller, coil, dt);
+  p.steps = steps;
+  return p;
+}
+
+RunResult RunRailHil(const Scenario& s, const RunOptions& o) {
+  const RailHilSetup c = ReadRailHil(s);
+  auto t0 = std::chrono::steady_clock::now();
+  hybrid::RailHilTest test(c.MakeParts());
+  std::function<void(Tick, Tick)> progress;
+  if (o.progress) progress = [&](Tick k, Tick n) { o.progress(n ? static_cast<double>(k) / n : 1.0); };
+  const hybrid::StopInfo stop = test.Run(progress, std::max<Tick>(1, static_cast<Tick>(c.duration_s * c.rate_hz) / 100));
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const Recording& rec = test.recording();
+  auto ch = [&](const char* n) { return rec.data(rec.Find(n)); };
+  const auto i0 = static_cast<std::size_t>(std::llround(c.settle_s * c.rate_hz));
+  const auto tk = hybrid::TrackingIndex(ch("f_measured"), ch("f_desired"), i0);
+  const auto vk = hybrid::TrackingIndex(ch("v_c"), ch("v_c_hat"), i0);
+
+  RunResult res;
+  nlohmann::json& j = res.summary;
+  j["rths_version"] = RTHS_VERSION;
+  j["scenario"] = s.name;
+  j["scenario_file"] = s.path;
+  j["overrides"] = s.overrides;
+  j["kind"] = "rail_hil";
+  j["mode"] = "virtual";
+  j["rate_hz"] = c.rate_hz;
+  j["duration_s"] = c.duration_s;
+  j["inverse"] = c.inverse;
+  j["inverse_model_file"] = c.inverse_file;
+  j["temperature_C"] = c.temperature_C;
+  j["test"] = {{"specimen", c.specimen_model}, {"specimen_substeps", c.specimen_substeps},
+               {"servo", c.servo_model}, {"servo_tau_ms", c.servo_tau_s * 1e3}, {"servo_delay_ms", c.servo_delay_s * 1e3},
+               {"force_scale", c.vehicle.force_scale}, {"speed_km_h", c.vehicle.speed * 3.6},
+               {"c_sky_N_s_per_m", c.skyhook.c_sky}};
+  j["track"] = c.track_input == "sweep"
+                   ? nlohmann::json{{"input", "sweep"}, {"f0_hz", c.sweep_f0_hz}, {"f1_hz", c.sweep_f1_hz},
+                                    {"amplitude_mm", c.sweep_amplitude_m * 1e3}}
+                   : nlohmann::json{{"input", "fra"}, {"seed", c.fra.seed}, {"lowpass_hz", c.fra.lowpass_hz}};
+  j["stop"] = {{"reason", std::string(stop.reason)}, {"time_s", stop.time_s}};
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
+  const double seed_kappa = SeedKappa(c.inverse, c.temperature_C);
+  j["tracking"] = {{"kappa", num(tk.kappa)}, {"rmse_N", num(tk.rmse)}, {"window_start_s", c.settle_s},
+                   {"samples", tk.samples}, {"seed_003_kappa", num(seed_kappa)},
+                   {"desired_force_rms_N", num(Rms(ch("f_desired"), i0))},
+                   {"measured_force_rms_N", num(Rms(ch("f_measured"), i0))}};
+  j["carbody"] = {{"velocity_rms_m_s", num(Rms(ch("v_c"), i0))},
+                  {"velocity_estimate_rms_m_s", num(Rms(ch("v_c_hat"), i0))},
+                  {"velocity_estimate_r2", num(vk.kappa)},
+                  {"acceleration_rms_m_s2", num(Rms(ch("a_c"), i0))}};
+  j["peaks"] = {{"desired_force_N", PeakAbs(ch("f_desired"))}, {"measured_force_N", PeakAbs(ch("f_measured"))},
+                {"current_command_A", PeakAbs(ch("i_cmd"))}, {"current_A", PeakAbs(ch("i_coil"))},
+                {"stroke_mm", PeakAbs(ch("d")) * 1e3}, {"carbody_disp_mm", PeakAbs(ch("y_c")) * 1e3}};
+  j["timing"] = {{"wall_s", wall}, {"steps_per_s", wall > 0 ? static_cast<double>(rec.size()) / wall : 0.0}};
+  res.exit_code = stop.reason == "completed" ? 0 : 3;
+
+  if (!o.out_dir.empty()) {
+    std::error_code ec;
+    fs::create_directories(o.out_dir, ec);
+    if (ec) throw std::runtime_error(fmt::format("{}: cannot create the output directory: {}", o.out_dir, ec.message()));
+    if (o.write_signals) {
+      std::string h5 = (fs::path(o.out_dir) / "signals.h5").string();
+      runtime::WriteSignalsHdf5(h5, rec, {s.name, c.rate_hz, {{"kind", "rail_hil"}, {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}});
+      res.files.push_back(h5);
+    }
+    if (o.csv) {
+      std::string csv = (fs::path(o.out_dir) / "signals.csv").string();
+      runtime::WriteSignalsCsv(csv, rec);
+      res.files.push_back(csv);
+    }
+    std::string sj = (fs::path(o.out_dir) / "summary.json").string();
+    std::ofstream f(sj);
+    f << j.dump(2) << "\n";
+    f.close();
+    if (!f) throw std::runtime_error(fmt::format("{}: error writing the summary", sj));
+    res.files.insert(res.files.begin(), sj);
+  }
+  return res;
+}
+
+TableResult RunRailHilTable(const std::string& path, const std::vector<Vary>& varies,
+                            const std::vector<std::string>& common, const TableOptions& o) {
+  std::vector<std::vector<std::pair<std::string, std::string>>> variants{{}};
+  for (const auto& v : varies) {
+    std::vector<std::vector<std::pair<std::string, std::string>>> next;
+    for (const auto& base : variants)
+      for (const auto& val : v.values) {
+        auto b = base;
+        b.emplace_back(v.key, val);
+        next.push_back(b);
+      }
+    variants = next;
+  }
+  auto unquote = [](std::string v) {
+    if (v.size() >= 2 && v.front() == '"' && v.back() == '"') v = v.substr(1, v.size() - 2);
+    return v;
+  };
+  std::vector<Scenario> scenarios;
+  for (const auto& var : variants) {  // validate all before running any
+    std::vector<std::string> ov = common;
+    for (const auto& [k, val] : var) ov.push_back(k + "=" + val);
+    scenarios.push_back(LoadScenario(path, ov));
+    ReadRailHil(scenarios.back());
+  }
+  TableResult res;
+  nlohmann::json rows = nlohmann::json::array();
+  res.csv = "";
+  for (const auto& v : varies) res.csv += v.key + ",";
+  res.csv += "inverse,temperature_C,kappa,rmse_N,seed_003_kappa,velocity_rms_m_s,acceleration_rms_m_s2,stop_reason\n";
+  res.text = fmt::format("{:<40}{:>8}{:>10}{:>12}{:>14}{:>16}\n", "variant", "T [C]", "kappa", "RMSE [N]",
+                         "seed kappa", "v_c rms [mm/s]");
+  for (std::size_t i = 0; i < variants.size(); ++i) {
+    std::string label;
+    for (const auto& [k, val] : variants[i]) label += (label.empty() ? "" : "_") + k + "-" + unquote(val);
+    for (char& ch : label)
+      if (ch == '/' || ch == ' ' || ch == '"' || ch == '\'') ch = '_';
+    if (o.stop_flag && o.stop_flag->load()) {
+      res.exit_code = 3;
+      break;
+    }
+    RunOptions ro;
+    ro.out_dir = o.out_dir.empty() ? "" : (fs::path(o.out_dir) / label).string();
+    ro.write_signals = o.write_signals;
+    ro.stop_flag = o.stop_flag;
+    if (o.progress) ro.progress = [&, label](double f) { o.progress(label, f); };
+    RunResult r = RunRailHil(scenarios[i], ro);
+    if (r.exit_code != 0) res.exit_code = 3;
+    const auto& sj = r.summary;
+    auto d = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : std::nan(""); };
+    nlohmann::json row = {{"label", label}, {"inverse", sj["inverse"]}, {"temperature_C", sj["temperature_C"]},
+                          {"tracking", sj["tracking"]}, {"carbody", sj["carbody"]}, {"stop", sj["stop"]}};
+    row["variant"] = nlohmann::json::object();
+    for (const auto& [k, val] : variants[i]) row["variant"][k] = unquote(val);
+    rows.push_back(row);
+    const auto& t = sj["tracking"];
+    res.text += fmt::format("{:<40}{:>8.1f}{:>10.3f}{:>12.1f}{:>14}{:>16.3f}{}\n", label, sj["temperature_C"].get<double>(),
+                            d(t["kappa"]), d(t["rmse_N"]),
+                            t["seed_003_kappa"].is_number() ? fmt::format("{:.3f}", d(t["seed_003_kappa"])) : "--",
+                            d(sj["carbody"]["velocity_rms_m_s"]) * 1e3,
+                            sj["stop"]["reason"] == "completed" ? "" : " !");
+    for (const auto& [k, val] : variants[i]) res.csv += unquote(val) + ",";
+    res.csv += fmt::format("{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", sj["inverse"].get<std::string>(),
+                           sj["temperature_C"].get<double>(), d(t["kappa"]), d(t["rmse_N"]), d(t["seed_003_kappa"]),
+                           d(sj["carbody"]["velocity_rms_m_s"]), d(sj["carbody"]["acceleration_rms_m_s2"]),
+                           sj["stop"]["reason"].get<std::string>());
+  }
+  res.json = {{"scenario", path}, {"kind", "rail_hil"}, {"rows", rows}};
+  if (!o.out_dir.empty()) {
+    fs::create_directories(o.out_dir);
+    for (const auto& [name, text] : {std::pair<std::string, std::string>{"table.json", res.json.dump(2) + "\n"},
+                                     {"table.csv", res.csv}, {"table.txt", res.text}}) {
+      std::ofstream f(fs::path(o.out_dir) / name);
+      f << text;
+      f.close();
+      if (!f) throw std::runtime_error(((fs::path(o.out_dir) / name).string()) + ": error writing the table");
+    }
+  }
+  return res;
+}
+
+}  // namespace rths::scenario

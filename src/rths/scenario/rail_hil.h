@@ -1,0 +1,62 @@
+// rths scenario: the rail-vehicle MR-damper hardware-in-the-loop test of seed 003 Sec. 4
+// ("Test for inverse MR damper model", Eq. 19–21, Table 5), `kind = "rail_hil"` — every key is
+// documented in docs/scenarios.md; the loop is hybrid/rail_hil_test.h.
+//
+// A run: the track input (a 1.5–2 Hz, 4 mm linear sweep as in the seed, or the FRA class-5
+// alignment irregularity of excitation/track_irregularity.h) drives the half-vehicle model; the
+// emulated servo motor (first-order lag + pure delay, REPRESENTATIVE: τ = 5 ms, 2 ms delay, not
+// given by the seed) imposes the secondary-suspension stroke on the specimen (default the BMM of
+// dampers/bmm_damper.h at `temperature_C`); skyhook (Eq. 20) through the chosen inverse model
+// (`inverse` = "lookup" | "tf_bpnn", loaded from a model file) and the fuzzy PI current loop sets
+// the coil current. summary.json `tracking`: κ of Eq. (21) and the RMSE of F_m − F_d (N,
+// damper side, before the ×6) from `settle_s` on; `carbody`: RMS of the true and estimated
+// velocity and of the acceleration.
+//
+// RunRailHilTable: `rths table` for this kind (scenario/table.cc dispatches to it): one row per
+// variant with κ and RMSE, laid out as seed 003 Table 5 when `temperature_C` and `inverse` are
+// varied (rows temperature, columns inverse model).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "rths/excitation/track_irregularity.h"
+#include "rths/hybrid/rail_hil_test.h"
+#include "rths/scenario/run.h"
+#include "rths/scenario/table.h"
+
+namespace rths::scenario {
+
+bool IsRailHil(const Scenario& s);
+
+struct RailHilSetup {
+  Scenario scenario;
+  double rate_hz = 1000.0, duration_s = 30.0, settle_s = 2.0;
+  std::string inverse;          // "lookup" | "tf_bpnn"
+  std::string inverse_file;     // resolved path of the chosen model file
+  double temperature_C = 45.0;  // specimen (BMM) fluid temperature
+  std::string specimen_model;
+  int specimen_substeps = 1;
+  // track
+  std::string track_input = "sweep";  // "sweep" | "fra"
+  double sweep_f0_hz = 1.5, sweep_f1_hz = 2.0, sweep_amplitude_m = 4e-3;
+  excitation::TrackIrregularitySpec fra;
+  structures::RailVehicleParams vehicle;
+  control::SkyhookParams skyhook;
+  std::string servo_model = "first_order_delay";  // | "none"
+  double servo_tau_s = 5e-3, servo_delay_s = 2e-3;
+  double load_cell_noise_N = 1.0, accelerometer_noise_m_s2 = 0.005;
+  std::uint64_t noise_seed = 1;
+  control::FuzzyPiCurrentParams current_controller;
+  dampers::CoilParams coil;
+
+  hybrid::RailHilParts MakeParts() const;  // a fresh test (loads the model file, builds the specimen)
+};
+
+RailHilSetup ReadRailHil(const Scenario& s);
+RunResult RunRailHil(const Scenario& s, const RunOptions& o);
+
+TableResult RunRailHilTable(const std::string& path, const std::vector<Vary>& varies,
+                            const std::vector<std::string>& common_overrides, const TableOptions& o);
+
+}  // namespace rths::scenario
