@@ -71,8 +71,8 @@ RailHilSetup ReadRailHil(const Scenario& scen) {
     throw ConfigError::At(s.path, "settle_s", fmt::format("{}", c.settle_s),
                           fmt::format("must be below duration_s ({})", c.duration_s));
   c.inverse = r.String("inverse", "tf_bpnn", {"lookup", "tf_bpnn"});
-  const std::string lookup_file = r.String("lookup_model", "../data/inverse/lookup_table.json");
-  const std::string tf_file = r.String("tf_bpnn_model", "../data/inverse/tf_bpnn.json");
+  const std::string lookup_file = r.String("lookup_model", "../data/inverse/lookup_table_bmm_45C.json");
+  const std::string tf_file = r.String("tf_bpnn_model", "../data/inverse/tf_bpnn_bmm_45C.json");
   const std::string key = c.inverse == "lookup" ? "lookup_model" : "tf_bpnn_model";
   const std::string& file = c.inverse == "lookup" ? lookup_file : tf_file;
   c.inverse_file = Resolve(s, file);

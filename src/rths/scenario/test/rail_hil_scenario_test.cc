@@ -56,7 +56,7 @@ TEST(RailHilScenario, BadKeysAreRejected) {
   has(ErrorOf({"track.input=\"step\""}), {"track.input", "step"});
   has(ErrorOf({"skyhook.wrong=1"}), {"skyhook.wrong"});
   has(ErrorOf({"tf_bpnn_model=\"missing.json\""}), {"tf_bpnn_model", "missing.json", "not found"});
-  has(ErrorOf({"inverse=\"lookup\"", "lookup_model=\"../data/inverse/tf_bpnn.json\""}), {"lookup_model", "tf_bpnn"});
+  has(ErrorOf({"inverse=\"lookup\"", "lookup_model=\"../data/inverse/tf_bpnn_bmm_45C.json\""}), {"lookup_model", "tf_bpnn"});
   has(ErrorOf({"damper.temperature_C=20"}), {"damper.temperature_C"});
   has(ErrorOf({"settle_s=40"}), {"settle_s", "duration_s"});
   has(ErrorOf({"damper.model=\"linear_viscous\"", "temperature_C=20"}), {"temperature_C", "bmm"});
