@@ -227,25 +227,9 @@ RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
   }
   j["timing"] = {{"wall_s", wall}};
   res.exit_code = reason == "completed" ? 0 : 3;
-  if (!o.out_dir.empty()) {
-    fs::create_directories(o.out_dir);
-    if (o.write_signals) {
-      std::string h5 = (fs::path(o.out_dir) / "signals.h5").string();
-      runtime::WriteSignalsHdf5(h5, rec, {s.name, rate, {{"kind", "characterization"}, {"stop_reason", reason}}});
-      res.files.push_back(h5);
-    }
-    if (o.csv) {
-      std::string csv = (fs::path(o.out_dir) / "signals.csv").string();
-      runtime::WriteSignalsCsv(csv, rec);
-      res.files.push_back(csv);
-    }
-    std::string sj = (fs::path(o.out_dir) / "summary.json").string();
-    std::ofstream out(sj);
-    out << j.dump(2) << "\n";
-    out.close();
-    if (!out) throw std::runtime_error(fmt::format("{}: error writing the summary", sj));
-    res.files.insert(res.files.begin(), sj);
-  }
+  // scenario_file added: the other runners record it too.
+  WriteRunFiles(o, rec, {s.name, rate, {{"kind", "characterization"}, {"stop_reason", reason}, {"scenario_file", s.path}}},
+                res);
   return res;
 }
 

@@ -258,27 +258,9 @@ RunResult RunRailHil(const Scenario& s, const RunOptions& o) {
   j["timing"] = {{"wall_s", wall}, {"steps_per_s", wall > 0 ? static_cast<double>(rec.size()) / wall : 0.0}};
   res.exit_code = stop.reason == "completed" ? 0 : 3;
 
-  if (!o.out_dir.empty()) {
-    std::error_code ec;
-    fs::create_directories(o.out_dir, ec);
-    if (ec) throw std::runtime_error(fmt::format("{}: cannot create the output directory: {}", o.out_dir, ec.message()));
-    if (o.write_signals) {
-      std::string h5 = (fs::path(o.out_dir) / "signals.h5").string();
-      runtime::WriteSignalsHdf5(h5, rec, {s.name, c.rate_hz, {{"kind", "rail_hil"}, {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}});
-      res.files.push_back(h5);
-    }
-    if (o.csv) {
-      std::string csv = (fs::path(o.out_dir) / "signals.csv").string();
-      runtime::WriteSignalsCsv(csv, rec);
-      res.files.push_back(csv);
-    }
-    std::string sj = (fs::path(o.out_dir) / "summary.json").string();
-    std::ofstream f(sj);
-    f << j.dump(2) << "\n";
-    f.close();
-    if (!f) throw std::runtime_error(fmt::format("{}: error writing the summary", sj));
-    res.files.insert(res.files.begin(), sj);
-  }
+  WriteRunFiles(o, rec,
+                {s.name, c.rate_hz, {{"kind", "rail_hil"}, {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}},
+                res);
   return res;
 }
 

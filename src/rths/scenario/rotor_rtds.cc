@@ -589,37 +589,19 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
   j["recording"] = {{"samples", rec.size()}, {"overflows", rec.overflows()}};
   res.exit_code = stop.reason == "completed" ? 0 : 3;
 
-  if (!o.out_dir.empty()) {
-    std::error_code ec;
-    fs::create_directories(o.out_dir, ec);
-    if (ec) throw std::runtime_error(fmt::format("{}: cannot create the output directory: {}", o.out_dir, ec.message()));
-    if (o.write_signals) {
-      std::string h5 = (fs::path(o.out_dir) / "signals.h5").string();
-      runtime::WriteSignalsHdf5(h5, rec, {s.name, c.rate_hz, {{"kind", "rotor_rtds"}, {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}});
-      res.files.push_back(h5);
-    }
-    if (o.csv) {
-      std::string csv = (fs::path(o.out_dir) / "signals.csv").string();
-      runtime::WriteSignalsCsv(csv, rec);
-      res.files.push_back(csv);
-    }
-    if (c.scan_enabled) {
-      std::string csv = (fs::path(o.out_dir) / "scan.csv").string();
-      std::ofstream f(csv);
-      f << "a_1_s,b_1_s,extra_delay_ms,lead_ms_at_3p5hz,residual_delay_ms,stop_reason,stop_time_s,rms_error_mm\n";
-      for (const auto& p : scan.points)
-        f << fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g}\n", p.a, p.b, p.extra_delay_s * 1e3,
-                         p.lead_s * 1e3, p.residual_delay_s * 1e3, p.stop_reason, p.stop_time_s, p.rms_error_m / kMm);
-      f.close();
-      if (!f) throw std::runtime_error(fmt::format("{}: error writing the scan", csv));
-      res.files.push_back(csv);
-    }
-    std::string sj = (fs::path(o.out_dir) / "summary.json").string();
-    std::ofstream f(sj);
-    f << j.dump(2) << "\n";
+  WriteRunFiles(o, rec,
+                {s.name, c.rate_hz, {{"kind", "rotor_rtds"}, {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}},
+                res);
+  if (!o.out_dir.empty() && c.scan_enabled) {
+    std::string csv = (fs::path(o.out_dir) / "scan.csv").string();
+    std::ofstream f(csv);
+    f << "a_1_s,b_1_s,extra_delay_ms,lead_ms_at_3p5hz,residual_delay_ms,stop_reason,stop_time_s,rms_error_mm\n";
+    for (const auto& p : scan.points)
+      f << fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g},{:.6g}\n", p.a, p.b, p.extra_delay_s * 1e3,
+                       p.lead_s * 1e3, p.residual_delay_s * 1e3, p.stop_reason, p.stop_time_s, p.rms_error_m / kMm);
     f.close();
-    if (!f) throw std::runtime_error(fmt::format("{}: error writing the summary", sj));
-    res.files.insert(res.files.begin(), sj);
+    if (!f) throw std::runtime_error(fmt::format("{}: error writing the scan", csv));
+    res.files.push_back(csv);
   }
   return res;
 }

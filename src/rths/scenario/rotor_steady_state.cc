@@ -206,27 +206,10 @@ RunResult RunRotorSteadyState(const Scenario& s, const RunOptions& o) {
                            {"ms_per_revolution", res.revolutions ? 1e3 * wall / res.revolutions : 0.0}};
   out.exit_code = res.converged ? 0 : 3;
   if (!o.out_dir.empty()) {
-    std::error_code ec;
-    fs::create_directories(o.out_dir, ec);
-    if (ec) throw std::runtime_error(fmt::format("{}: cannot create the output directory: {}", o.out_dir, ec.message()));
     const Recording rec = RotorSteadyStateRecording(*b.model);
     const double rate = b.model->params().rotor_steps_per_rev * b.model->blade().rotor_speed() / (2 * std::numbers::pi);
-    if (o.write_signals) {
-      std::string h5 = (fs::path(o.out_dir) / "signals.h5").string();
-      runtime::WriteSignalsHdf5(h5, rec, {s.name, rate, {{"kind", "rotor_steady_state"}, {"stop_reason", reason}, {"scenario_file", s.path}}});
-      out.files.push_back(h5);
-    }
-    if (o.csv) {
-      std::string csv = (fs::path(o.out_dir) / "signals.csv").string();
-      runtime::WriteSignalsCsv(csv, rec);
-      out.files.push_back(csv);
-    }
-    std::string sj = (fs::path(o.out_dir) / "summary.json").string();
-    std::ofstream f(sj);
-    f << out.summary.dump(2) << "\n";
-    f.close();
-    if (!f) throw std::runtime_error(fmt::format("{}: error writing the summary", sj));
-    out.files.insert(out.files.begin(), sj);
+    WriteRunFiles(o, rec, {s.name, rate, {{"kind", "rotor_steady_state"}, {"stop_reason", reason}, {"scenario_file", s.path}}},
+                  out);
   }
   return out;
 }

@@ -146,31 +146,38 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
   j["recording"] = {{"samples", test.recording().size()}, {"overflows", test.recording().overflows()}};
   r.exit_code = stop.reason == "completed" ? 0 : 3;
 
-  if (!o.out_dir.empty()) {
-    std::error_code ec;
-    fs::create_directories(o.out_dir, ec);
-    if (ec) throw std::runtime_error(fmt::format("{}: cannot create the output directory: {}", o.out_dir, ec.message()));
-    if (o.write_signals) {
-      std::string h5 = (fs::path(o.out_dir) / "signals.h5").string();
-      runtime::WriteSignalsHdf5(h5, test.recording(),
-                                {s.name, info.rate_hz,
-                                 {{"control", info.control}, {"setup", info.setup},
-                                  {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}});
-      r.files.push_back(h5);
-    }
-    if (o.csv) {
-      std::string csv = (fs::path(o.out_dir) / "signals.csv").string();
-      runtime::WriteSignalsCsv(csv, test.recording());
-      r.files.push_back(csv);
-    }
-    std::string sj = (fs::path(o.out_dir) / "summary.json").string();
-    std::ofstream f(sj);
-    f << j.dump(2) << "\n";
-    f.close();
-    if (!f) throw std::runtime_error(fmt::format("{}: error writing the summary", sj));
-    r.files.insert(r.files.begin(), sj);
-  }
+  WriteRunFiles(o, test.recording(),
+                {s.name, info.rate_hz,
+                 {{"control", info.control}, {"setup", info.setup},
+                  {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}},
+                r);
   return r;
+}
+
+namespace fs = std::filesystem;
+
+void WriteRunFiles(const RunOptions& o, const Recording& rec, const runtime::SignalFileInfo& info,
+                   RunResult& r) {
+  if (o.out_dir.empty()) return;
+  std::error_code ec;
+  fs::create_directories(o.out_dir, ec);
+  if (ec) throw std::runtime_error(fmt::format("{}: cannot create the output directory: {}", o.out_dir, ec.message()));
+  if (o.write_signals) {
+    std::string h5 = (fs::path(o.out_dir) / "signals.h5").string();
+    runtime::WriteSignalsHdf5(h5, rec, info);
+    r.files.push_back(h5);
+  }
+  if (o.csv) {
+    std::string csv = (fs::path(o.out_dir) / "signals.csv").string();
+    runtime::WriteSignalsCsv(csv, rec);
+    r.files.push_back(csv);
+  }
+  std::string sj = (fs::path(o.out_dir) / "summary.json").string();
+  std::ofstream f(sj);
+  f << r.summary.dump(2) << "\n";
+  f.close();
+  if (!f) throw std::runtime_error(fmt::format("{}: error writing the summary", sj));
+  r.files.insert(r.files.begin(), sj);
 }
 
 std::string FormatSummary(const nlohmann::json& j) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "rths/core/recording.h"
+#include "rths/runtime/signal_files.h"
 #include "rths/scenario/build.h"
 
 namespace rths::scenario {
@@ -34,6 +35,13 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o);
 // The same with the test already built from s (BuildTest(s)), so a caller that validated it by
 // building it does not build it again.
 RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o);
+
+// The files of one run in o.out_dir (nothing when it is empty): signals.h5 (o.write_signals),
+// signals.csv (o.csv) and summary.json (r.summary); the paths are added to r.files, summary.json
+// first. Every runner (hybrid, characterization, rotor_steady_state, rotor_rtds, rail_hil) ends
+// with it. Throws std::runtime_error naming the file when a write fails.
+void WriteRunFiles(const RunOptions& o, const Recording& rec, const runtime::SignalFileInfo& info,
+                   RunResult& r);
 
 // Human-readable summary (what `rths run` prints).
 std::string FormatSummary(const nlohmann::json& summary);
