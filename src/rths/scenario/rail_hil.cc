@@ -266,26 +266,10 @@ RunResult RunRailHil(const Scenario& s, const RunOptions& o) {
 
 TableResult RunRailHilTable(const std::string& path, const std::vector<Vary>& varies,
                             const std::vector<std::string>& common, const TableOptions& o) {
-  std::vector<std::vector<std::pair<std::string, std::string>>> variants{{}};
-  for (const auto& v : varies) {
-    std::vector<std::vector<std::pair<std::string, std::string>>> next;
-    for (const auto& base : variants)
-      for (const auto& val : v.values) {
-        auto b = base;
-        b.emplace_back(v.key, val);
-        next.push_back(b);
-      }
-    variants = next;
-  }
-  auto unquote = [](std::string v) {
-    if (v.size() >= 2 && v.front() == '"' && v.back() == '"') v = v.substr(1, v.size() - 2);
-    return v;
-  };
+  const std::vector<Variant> variants = CrossProduct(varies);
   std::vector<Scenario> scenarios;
   for (const auto& var : variants) {  // validate all before running any
-    std::vector<std::string> ov = common;
-    for (const auto& [k, val] : var) ov.push_back(k + "=" + val);
-    scenarios.push_back(LoadScenario(path, ov));
+    scenarios.push_back(LoadVariant(path, common, var));
     ReadRailHil(scenarios.back());
   }
   TableResult res;
@@ -296,10 +280,7 @@ TableResult RunRailHilTable(const std::string& path, const std::vector<Vary>& va
   res.text = fmt::format("{:<40}{:>8}{:>10}{:>12}{:>14}{:>16}\n", "variant", "T [C]", "kappa", "RMSE [N]",
                          "seed kappa", "v_c rms [mm/s]");
   for (std::size_t i = 0; i < variants.size(); ++i) {
-    std::string label;
-    for (const auto& [k, val] : variants[i]) label += (label.empty() ? "" : "_") + k + "-" + unquote(val);
-    for (char& ch : label)
-      if (ch == '/' || ch == ' ' || ch == '"' || ch == '\'') ch = '_';
+    const std::string label = VariantLabel(variants[i]);
     if (o.stop_flag && o.stop_flag->load()) {
       res.exit_code = 3;
       break;
@@ -316,7 +297,7 @@ TableResult RunRailHilTable(const std::string& path, const std::vector<Vary>& va
     nlohmann::json row = {{"label", label}, {"inverse", sj["inverse"]}, {"temperature_C", sj["temperature_C"]},
                           {"tracking", sj["tracking"]}, {"carbody", sj["carbody"]}, {"stop", sj["stop"]}};
     row["variant"] = nlohmann::json::object();
-    for (const auto& [k, val] : variants[i]) row["variant"][k] = unquote(val);
+    for (const auto& [k, val] : variants[i]) row["variant"][k] = Unquote(val);
     rows.push_back(row);
     const auto& t = sj["tracking"];
     res.text += fmt::format("{:<40}{:>8.1f}{:>10.3f}{:>12.1f}{:>14}{:>16.3f}{}\n", label, sj["temperature_C"].get<double>(),
@@ -324,7 +305,7 @@ TableResult RunRailHilTable(const std::string& path, const std::vector<Vary>& va
                             t["seed_003_kappa"].is_number() ? fmt::format("{:.3f}", d(t["seed_003_kappa"])) : "--",
                             d(sj["carbody"]["velocity_rms_m_s"]) * 1e3,
                             sj["stop"]["reason"] == "completed" ? "" : " !");
-    for (const auto& [k, val] : variants[i]) res.csv += unquote(val) + ",";
+    for (const auto& [k, val] : variants[i]) res.csv += Unquote(val) + ",";
     res.csv += fmt::format("{},{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", sj["inverse"].get<std::string>(),
                            sj["temperature_C"].get<double>(), d(t["kappa"]), d(t["rmse_N"]), d(t["seed_003_kappa"]),
                            d(sj["carbody"]["velocity_rms_m_s"]), d(sj["carbody"]["acceleration_rms_m_s2"]),

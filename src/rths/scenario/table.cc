@@ -35,10 +35,6 @@ double Value(const nlohmann::json& peaks, const Quantity& q) {
   return v[static_cast<std::size_t>(q.index)].get<double>();
 }
 
-std::string Unquote(std::string v) {
-  if (v.size() >= 2 && v.front() == '"' && v.back() == '"') v = v.substr(1, v.size() - 2);
-  return v;
-}
 
 }  // namespace
 
@@ -61,15 +57,15 @@ Vary ParseVary(const std::string& arg) {
   return v;
 }
 
-TableResult RunTable(const std::string& path, const std::vector<Vary>& varies,
-                     const std::vector<std::string>& common, const TableOptions& o) {
-  namespace fs = std::filesystem;
-  // The rail-vehicle HIL kind has its own layout (seed 003 Table 5: kappa and RMSE per variant).
-  if (IsRailHil(LoadScenario(path, common))) return RunRailHilTable(path, varies, common, o);
-  // Cross product of the varied values.
-  std::vector<std::vector<std::pair<std::string, std::string>>> variants{{}};
+std::string Unquote(std::string v) {
+  if (v.size() >= 2 && v.front() == '"' && v.back() == '"') v = v.substr(1, v.size() - 2);
+  return v;
+}
+
+std::vector<Variant> CrossProduct(const std::vector<Vary>& varies) {
+  std::vector<Variant> variants{{}};
   for (const auto& v : varies) {
-    std::vector<std::vector<std::pair<std::string, std::string>>> next;
+    std::vector<Variant> next;
     for (const auto& base : variants)
       for (const auto& val : v.values) {
         auto b = base;
@@ -78,13 +74,34 @@ TableResult RunTable(const std::string& path, const std::vector<Vary>& varies,
       }
     variants = next;
   }
+  return variants;
+}
+
+std::string VariantLabel(const Variant& v) {
+  std::string label;
+  for (const auto& [k, val] : v) label += (label.empty() ? "" : "_") + k + "-" + Unquote(val);
+  for (char& c : label)
+    if (c == '/' || c == ' ' || c == '"' || c == '\'') c = '_';
+  return label;
+}
+
+Scenario LoadVariant(const std::string& path, const std::vector<std::string>& common, const Variant& v) {
+  std::vector<std::string> ov = common;
+  for (const auto& [k, val] : v) ov.push_back(k + "=" + val);
+  return LoadScenario(path, ov);
+}
+
+TableResult RunTable(const std::string& path, const std::vector<Vary>& varies,
+                     const std::vector<std::string>& common, const TableOptions& o) {
+  namespace fs = std::filesystem;
+  // The rail-vehicle HIL kind has its own layout (seed 003 Table 5: kappa and RMSE per variant).
+  if (IsRailHil(LoadScenario(path, common))) return RunRailHilTable(path, varies, common, o);
+  const std::vector<Variant> variants = CrossProduct(varies);
   // Validate every variant before running any (bad input fails fast, nothing half-done).
   std::vector<Scenario> scenarios;
   std::vector<BuiltTest> built;
   for (const auto& var : variants) {
-    std::vector<std::string> ov = common;
-    for (const auto& [k, val] : var) ov.push_back(k + "=" + val);
-    scenarios.push_back(LoadScenario(path, ov));
+    scenarios.push_back(LoadVariant(path, common, var));
     built.push_back(BuildTest(scenarios.back()));
   }
 
@@ -94,14 +111,12 @@ TableResult RunTable(const std::string& path, const std::vector<Vary>& varies,
   std::vector<std::string> columns, lines;
   std::map<std::pair<std::string, std::string>, nlohmann::json> cell;
   for (std::size_t i = 0; i < variants.size(); ++i) {
-    std::string control, line, label;
+    std::string control, line;
+    const std::string label = VariantLabel(variants[i]);
     for (const auto& [k, val] : variants[i]) {
-      label += (label.empty() ? "" : "_") + k + "-" + Unquote(val);
       if (k == "control") control = Unquote(val);
       else line += (line.empty() ? "" : " ") + (k == "setup" ? Unquote(val) : k + "=" + Unquote(val));
     }
-    for (char& c : label)
-      if (c == '/' || c == ' ' || c == '"' || c == '\'') c = '_';
     RunOptions ro;
     ro.out_dir = o.out_dir.empty() ? "" : (fs::path(o.out_dir) / label).string();
     ro.write_signals = o.write_signals;

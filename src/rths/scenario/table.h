@@ -41,6 +41,17 @@ struct TableOptions {
   const std::atomic<const char*>* stop_flag = nullptr;
 };
 
+// One variant: its (key, value-as-written) assignments, in --vary order.
+using Variant = std::vector<std::pair<std::string, std::string>>;
+// The cross product of the varied values (one empty variant when nothing varies).
+std::vector<Variant> CrossProduct(const std::vector<Vary>& varies);
+// A value without its surrounding double quotes ("\"a\"" -> "a").
+std::string Unquote(std::string v);
+// The variant's directory name: key-value pairs joined by "_", path-unsafe characters as "_".
+std::string VariantLabel(const Variant& v);
+// The scenario with the common overrides and the variant's assignments applied.
+Scenario LoadVariant(const std::string& path, const std::vector<std::string>& common, const Variant& v);
+
 TableResult RunTable(const std::string& scenario_path, const std::vector<Vary>& varies,
                      const std::vector<std::string>& common_overrides, const TableOptions& o);
 
