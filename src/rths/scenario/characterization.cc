@@ -168,13 +168,8 @@ RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
     }
   }
   RunResult res;
+  res.summary = SummaryHeader(s, "characterization");
   auto& j = res.summary;
-  j["rths_version"] = RTHS_VERSION;
-  j["scenario"] = s.name;
-  j["scenario_file"] = s.path;
-  j["overrides"] = s.overrides;
-  j["kind"] = "characterization";
-  j["mode"] = "virtual";
   j["rate_hz"] = rate;
   j["duration_s"] = tb.TimeOf(steps);
   j["steps"] = steps;

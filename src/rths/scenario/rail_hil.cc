@@ -221,13 +221,8 @@ RunResult RunRailHil(const Scenario& s, const RunOptions& o) {
   const auto vk = hybrid::TrackingIndex(ch("v_c"), ch("v_c_hat"), i0);
 
   RunResult res;
+  res.summary = SummaryHeader(s, "rail_hil");
   nlohmann::json& j = res.summary;
-  j["rths_version"] = RTHS_VERSION;
-  j["scenario"] = s.name;
-  j["scenario_file"] = s.path;
-  j["overrides"] = s.overrides;
-  j["kind"] = "rail_hil";
-  j["mode"] = "virtual";
   j["rate_hz"] = c.rate_hz;
   j["duration_s"] = c.duration_s;
   j["inverse"] = c.inverse;

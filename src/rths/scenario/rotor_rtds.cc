@@ -382,13 +382,8 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
   const RotorRtdsSetup c = ReadRotorRtds(s);
   auto t0 = std::chrono::steady_clock::now();
   RunResult res;
+  res.summary = SummaryHeader(s, "rotor_rtds");
   nlohmann::json& j = res.summary;
-  j["rths_version"] = RTHS_VERSION;
-  j["scenario"] = s.name;
-  j["scenario_file"] = s.path;
-  j["overrides"] = s.overrides;
-  j["kind"] = "rotor_rtds";
-  j["mode"] = "virtual";
   j["rate_hz"] = c.rate_hz;
   j["duration_s"] = c.duration_s;
 

@@ -98,12 +98,7 @@ nlohmann::json RotorSteadyStateSummary(const Scenario& s, const BuiltRotorSteady
   const auto& p = m.params();
   const auto& res = m.result();
   const int nb = m.blade().params().blades;
-  nlohmann::json j;
-  j["rths_version"] = RTHS_VERSION;
-  j["scenario"] = s.name;
-  j["scenario_file"] = s.path;
-  j["overrides"] = s.overrides;
-  j["kind"] = "rotor_steady_state";
+  nlohmann::json j = SummaryHeader(s, "rotor_steady_state");
   j["stop"] = {{"reason", stop_reason}, {"revolutions", res.revolutions}};
   j["blade"] = {{"source", b.blade_source},
                 {"name", m.blade().params().name},

@@ -92,12 +92,8 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   RunResult r;
+  r.summary = SummaryHeader(s, "");
   nlohmann::json& j = r.summary;
-  j["rths_version"] = RTHS_VERSION;
-  j["scenario"] = s.name;
-  j["scenario_file"] = s.path;
-  j["overrides"] = s.overrides;
-  j["mode"] = "virtual";
   j["control"] = info.control;
   j["setup"] = info.setup;
   j["rate_hz"] = info.rate_hz;
@@ -152,6 +148,17 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
                   {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}},
                 r);
   return r;
+}
+
+nlohmann::json SummaryHeader(const Scenario& s, std::string_view kind) {
+  nlohmann::json j;
+  j["rths_version"] = RTHS_VERSION;
+  j["scenario"] = s.name;
+  j["scenario_file"] = s.path;
+  j["overrides"] = s.overrides;
+  j["mode"] = "virtual";
+  if (!kind.empty()) j["kind"] = std::string(kind);
+  return j;
 }
 
 namespace fs = std::filesystem;

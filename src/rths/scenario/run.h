@@ -7,6 +7,7 @@
 #include <atomic>
 #include <functional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "rths/core/recording.h"
@@ -35,6 +36,10 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o);
 // The same with the test already built from s (BuildTest(s)), so a caller that validated it by
 // building it does not build it again.
 RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o);
+
+// The keys every summary.json starts with: rths_version, scenario, scenario_file, overrides,
+// mode ("virtual") and, when kind is not empty, kind.
+nlohmann::json SummaryHeader(const Scenario& s, std::string_view kind);
 
 // The files of one run in o.out_dir (nothing when it is empty): signals.h5 (o.write_signals),
 // signals.csv (o.csv) and summary.json (r.summary); the paths are added to r.files, summary.json
