@@ -10,14 +10,6 @@
 namespace rths::control {
 namespace {
 
-void Require(bool ok, std::string_view file, std::string_view prefix, std::string_view field,
-             double value, std::string_view allowed) {
-  if (!ok) {
-    throw ConfigError::At(file, fmt::format("{}.{}", prefix, field), fmt::format("{}", value),
-                          "out of range", allowed);
-  }
-}
-
 // Default σ: neighbouring sets (spacing Δmax/2) cross at 0.5: σ = (Δmax/2) / (2 √(2 ln 2)).
 const double kDefaultSigmaFrac = 0.5 / (2.0 * std::sqrt(2.0 * std::log(2.0)));
 
@@ -25,24 +17,25 @@ const double kDefaultSigmaFrac = 0.5 / (2.0 * std::sqrt(2.0 * std::log(2.0)));
 
 void FuzzyPiCurrentParams::Validate(std::string_view file, std::string_view prefix) const {
   auto fin = [](double x) { return std::isfinite(x); };
-  Require(fin(p) && p >= 0.0, file, prefix, "p", p, "finite and >= 0");
-  Require(fin(i) && i >= 0.0, file, prefix, "i", i, "finite and >= 0");
-  Require(fin(delta_p_max) && delta_p_max >= 0.0, file, prefix, "delta_p_max", delta_p_max,
-          "finite and >= 0");
-  Require(fin(delta_i_max) && delta_i_max >= 0.0, file, prefix, "delta_i_max", delta_i_max,
-          "finite and >= 0");
-  Require(fin(error_range) && error_range > 0.0, file, prefix, "error_range", error_range,
-          "finite and > 0 (A)");
-  Require(fin(supply_voltage) && supply_voltage > 0.0, file, prefix, "supply_voltage",
-          supply_voltage, "finite and > 0 (V)");
-  Require(fin(min_duty) && min_duty >= -1.0 && min_duty <= 0.0, file, prefix, "min_duty",
-          min_duty, "-1 (bridge) .. 0 (unipolar)");
-  Require(fin(sample_time) && sample_time > 0.0 && sample_time <= 0.01, file, prefix,
-          "sample_time", sample_time, "finite, > 0 and <= 0.01 s");
-  Require(fin(output_sigma) && output_sigma >= 0.0 && output_sigma <= 1.0, file, prefix,
-          "output_sigma", output_sigma, "0 (default) or a fraction of the universe in (0, 1]");
-  Require(defuzz_points >= 11 && defuzz_points <= FuzzyPiCurrentController::kMaxDefuzzPoints,
-          file, prefix, "defuzz_points", defuzz_points, "11..1001");
+  RequireInRange(fin(p) && p >= 0.0, file, prefix, "p", p, "finite and >= 0");
+  RequireInRange(fin(i) && i >= 0.0, file, prefix, "i", i, "finite and >= 0");
+  RequireInRange(fin(delta_p_max) && delta_p_max >= 0.0, file, prefix, "delta_p_max", delta_p_max,
+                 "finite and >= 0");
+  RequireInRange(fin(delta_i_max) && delta_i_max >= 0.0, file, prefix, "delta_i_max", delta_i_max,
+                 "finite and >= 0");
+  RequireInRange(fin(error_range) && error_range > 0.0, file, prefix, "error_range", error_range,
+                 "finite and > 0 (A)");
+  RequireInRange(fin(supply_voltage) && supply_voltage > 0.0, file, prefix, "supply_voltage",
+                 supply_voltage, "finite and > 0 (V)");
+  RequireInRange(fin(min_duty) && min_duty >= -1.0 && min_duty <= 0.0, file, prefix, "min_duty",
+                 min_duty, "-1 (bridge) .. 0 (unipolar)");
+  RequireInRange(fin(sample_time) && sample_time > 0.0 && sample_time <= 0.01, file, prefix,
+                 "sample_time", sample_time, "finite, > 0 and <= 0.01 s");
+  RequireInRange(fin(output_sigma) && output_sigma >= 0.0 && output_sigma <= 1.0, file, prefix,
+                 "output_sigma", output_sigma,
+                 "0 (default) or a fraction of the universe in (0, 1]");
+  RequireInRange(defuzz_points >= 11 && defuzz_points <= FuzzyPiCurrentController::kMaxDefuzzPoints,
+                 file, prefix, "defuzz_points", defuzz_points, "11..1001");
 }
 
 FuzzyPiCurrentController::FuzzyPiCurrentController(const FuzzyPiCurrentParams& params)
@@ -66,9 +59,7 @@ FuzzyPiCurrentController::FuzzyPiCurrentController(const FuzzyPiCurrentParams& p
   Reset();
 }
 
-void FuzzyPiCurrentController::Reset() noexcept {
-  delta_p_ = delta_i_ = duty_ = z_ = 0.0;
-}
+void FuzzyPiCurrentController::Reset() noexcept { delta_p_ = delta_i_ = duty_ = z_ = 0.0; }
 
 double FuzzyPiCurrentController::Defuzzify(const std::array<double, 3>& w,
                                            const std::vector<double>& g,

@@ -1,5 +1,7 @@
 #include "rths/core/error.h"
 
+#include <fmt/format.h>
+
 namespace rths {
 
 std::string FormatConfigMessage(std::string_view file, std::string_view key,
@@ -34,6 +36,15 @@ std::string FormatConfigMessage(std::string_view file, std::string_view key,
 ConfigError ConfigError::At(std::string_view file, std::string_view key, std::string_view value,
                             std::string_view problem, std::string_view allowed) {
   return ConfigError(FormatConfigMessage(file, key, value, problem, allowed));
+}
+
+void RequireInRange(bool ok, std::string_view file, std::string_view prefix, std::string_view field,
+                    double value, std::string_view allowed) {
+  if (ok) return;
+  std::string key(prefix);
+  key += ".";
+  key += field;
+  throw ConfigError::At(file, key, fmt::format("{}", value), "out of range", allowed);
 }
 
 }  // namespace rths

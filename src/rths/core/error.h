@@ -22,6 +22,11 @@ class ConfigError : public std::runtime_error {
                         std::string_view problem, std::string_view allowed = {});
 };
 
+// Throws ConfigError::At(file, "<prefix>.<field>", value, "out of range", allowed) unless ok:
+// the check of a parameter struct's Validate(file, prefix).
+void RequireInRange(bool ok, std::string_view file, std::string_view prefix, std::string_view field,
+                    double value, std::string_view allowed);
+
 // Composes the one-line message used by ConfigError::At.
 std::string FormatConfigMessage(std::string_view file, std::string_view key,
                                 std::string_view value, std::string_view problem,

@@ -7,23 +7,12 @@
 #include "rths/core/error.h"
 
 namespace rths::dampers {
-namespace {
-
-void Require(bool ok, std::string_view file, std::string_view prefix, std::string_view field,
-             double value, std::string_view allowed) {
-  if (!ok) {
-    throw ConfigError::At(file, fmt::format("{}.{}", prefix, field), fmt::format("{}", value),
-                          "out of range", allowed);
-  }
-}
-
-}  // namespace
 
 void CoilParams::Validate(std::string_view file, std::string_view prefix) const {
-  Require(std::isfinite(resistance) && resistance > 0.0, file, prefix, "resistance", resistance,
-          "finite and > 0 (ohm)");
-  Require(std::isfinite(inductance) && inductance > 0.0, file, prefix, "inductance", inductance,
-          "finite and > 0 (H)");
+  RequireInRange(std::isfinite(resistance) && resistance > 0.0, file, prefix, "resistance",
+                 resistance, "finite and > 0 (ohm)");
+  RequireInRange(std::isfinite(inductance) && inductance > 0.0, file, prefix, "inductance",
+                 inductance, "finite and > 0 (H)");
 }
 
 Coil::Coil(const CoilParams& params) : params_(params) { params_.Validate(); }
@@ -38,15 +27,15 @@ void Coil::Advance(double h, double voltage) noexcept {
 }
 
 void FieldLagParams::Validate(std::string_view file, std::string_view prefix) const {
-  Require(std::isfinite(time_constant) && time_constant >= 0.0, file, prefix, "time_constant",
-          time_constant, "finite and >= 0 (s)");
-  Require(std::isfinite(delay) && delay >= 0.0 && delay <= 1.0, file, prefix, "delay", delay,
-          "finite, >= 0 and <= 1 s");
+  RequireInRange(std::isfinite(time_constant) && time_constant >= 0.0, file, prefix,
+                 "time_constant", time_constant, "finite and >= 0 (s)");
+  RequireInRange(std::isfinite(delay) && delay >= 0.0 && delay <= 1.0, file, prefix, "delay", delay,
+                 "finite, >= 0 and <= 1 s");
 }
 
 FieldLag::FieldLag(const FieldLagParams& params, double dt) : params_(params) {
   params_.Validate();
-  Require(std::isfinite(dt) && dt > 0.0, {}, "field_lag", "dt", dt, "finite and > 0 (s)");
+  RequireInRange(std::isfinite(dt) && dt > 0.0, {}, "field_lag", "dt", dt, "finite and > 0 (s)");
   const auto steps = static_cast<std::size_t>(std::llround(params_.delay / dt));
   buffer_.assign(steps + 1, 0.0);
   if (params_.time_constant > 0.0) {

@@ -16,14 +16,6 @@ namespace {
 constexpr double kTwoPi = 2.0 * M_PI;
 constexpr double kCm2 = 1e-4;  // cm² -> m²
 
-void Require(bool ok, std::string_view file, std::string_view prefix, std::string_view field,
-             double value, std::string_view allowed) {
-  if (!ok) {
-    throw ConfigError::At(file, fmt::format("{}.{}", prefix, field), fmt::format("{}", value),
-                          "out of range", allowed);
-  }
-}
-
 double OmegaMin(const TrackIrregularitySpec& s) { return kTwoPi / s.wavelength_max; }
 double OmegaMax(const TrackIrregularitySpec& s) { return kTwoPi / s.wavelength_min; }
 
@@ -42,30 +34,30 @@ std::size_t NextPowerOfTwo(std::size_t n) {
 
 void TrackIrregularitySpec::Validate(std::string_view file, std::string_view prefix) const {
   auto finite_pos = [](double x) { return std::isfinite(x) && x > 0.0; };
-  Require(finite_pos(duration) && duration <= 3600.0, file, prefix, "duration", duration,
-          "finite, > 0 and <= 3600 s");
-  Require(finite_pos(dt) && dt <= 0.1, file, prefix, "dt", dt, "finite, > 0 and <= 0.1 s");
-  Require(finite_pos(speed), file, prefix, "speed", speed, "finite and > 0 (m/s)");
-  Require(finite_pos(k), file, prefix, "k", k, "finite and > 0");
-  Require(finite_pos(a_cm2_rad_per_m), file, prefix, "a_cm2_rad_per_m", a_cm2_rad_per_m,
-          "finite and > 0 (cm²·rad/m)");
-  Require(finite_pos(omega_c), file, prefix, "omega_c", omega_c, "finite and > 0 (rad/m)");
-  Require(finite_pos(wavelength_min), file, prefix, "wavelength_min", wavelength_min,
-          "finite and > 0 (m)");
-  Require(std::isfinite(wavelength_max) && wavelength_max > wavelength_min, file, prefix,
-          "wavelength_max", wavelength_max, "finite and > wavelength_min (m)");
+  RequireInRange(finite_pos(duration) && duration <= 3600.0, file, prefix, "duration", duration,
+                 "finite, > 0 and <= 3600 s");
+  RequireInRange(finite_pos(dt) && dt <= 0.1, file, prefix, "dt", dt, "finite, > 0 and <= 0.1 s");
+  RequireInRange(finite_pos(speed), file, prefix, "speed", speed, "finite and > 0 (m/s)");
+  RequireInRange(finite_pos(k), file, prefix, "k", k, "finite and > 0");
+  RequireInRange(finite_pos(a_cm2_rad_per_m), file, prefix, "a_cm2_rad_per_m", a_cm2_rad_per_m,
+                 "finite and > 0 (cm²·rad/m)");
+  RequireInRange(finite_pos(omega_c), file, prefix, "omega_c", omega_c, "finite and > 0 (rad/m)");
+  RequireInRange(finite_pos(wavelength_min), file, prefix, "wavelength_min", wavelength_min,
+                 "finite and > 0 (m)");
+  RequireInRange(std::isfinite(wavelength_max) && wavelength_max > wavelength_min, file, prefix,
+                 "wavelength_max", wavelength_max, "finite and > wavelength_min (m)");
   // The shortest wavelength must be resolved by the time step (f_max below Nyquist).
   const double f_max = speed / wavelength_min;
-  Require(f_max < 0.5 / dt, file, prefix, "dt", dt,
-          fmt::format("< {} s so that speed / wavelength_min = {} Hz is below Nyquist",
-                      0.5 / f_max, f_max));
-  Require(std::isfinite(lowpass_hz) && lowpass_hz >= 0.0, file, prefix, "lowpass_hz", lowpass_hz,
-          "finite and >= 0 (0: no filter)");
-  Require(lowpass_order >= 0 && lowpass_order <= 16, file, prefix, "lowpass_order",
-          lowpass_order, "0..16 (0: no filter)");
+  RequireInRange(f_max < 0.5 / dt, file, prefix, "dt", dt,
+                 fmt::format("< {} s so that speed / wavelength_min = {} Hz is below Nyquist",
+                             0.5 / f_max, f_max));
+  RequireInRange(std::isfinite(lowpass_hz) && lowpass_hz >= 0.0, file, prefix, "lowpass_hz",
+                 lowpass_hz, "finite and >= 0 (0: no filter)");
+  RequireInRange(lowpass_order >= 0 && lowpass_order <= 16, file, prefix, "lowpass_order",
+                 lowpass_order, "0..16 (0: no filter)");
   const double n_samples = std::round(duration / dt) + 1.0;
-  Require(n_samples <= 1u << 24, file, prefix, "duration", duration,
-          fmt::format("at most {} samples at dt = {} s", 1u << 24, dt));
+  RequireInRange(n_samples <= 1u << 24, file, prefix, "duration", duration,
+                 fmt::format("at most {} samples at dt = {} s", 1u << 24, dt));
 }
 
 double AlignmentPsd(const TrackIrregularitySpec& s, double omega) noexcept {
@@ -96,7 +88,8 @@ TrackIrregularity SynthesizeAlignment(const TrackIrregularitySpec& s) {
   const auto n = static_cast<std::size_t>(std::round(s.duration / s.dt)) + 1;
   // ΔΩ = 2π / (v N dt) <= Ω_min / 64  <=>  N >= 64 · 2π / (v dt Ω_min).
   const double n_lines = 64.0 * kTwoPi / (s.speed * s.dt * OmegaMin(s));
-  const std::size_t nfft = NextPowerOfTwo(std::max(n, static_cast<std::size_t>(std::ceil(n_lines))));
+  const std::size_t nfft =
+      NextPowerOfTwo(std::max(n, static_cast<std::size_t>(std::ceil(n_lines))));
   const double d_omega = kTwoPi / (s.speed * static_cast<double>(nfft) * s.dt);
   const double df = 1.0 / (static_cast<double>(nfft) * s.dt);
 

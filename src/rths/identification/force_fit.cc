@@ -136,7 +136,7 @@ ForceFitResult FitDamperToRecords(const DamperFactory& factory, const std::vecto
                             "a logarithmic parameter needs lower > 0");
   }
   if (o.substeps < 1) throw ConfigError::At("force fit", "substeps", fmt::format("{}", o.substeps), "must be >= 1");
-  Problem pr{&factory, &records, &parameters, &o};
+  Problem pr{&factory, &records, &parameters, &o, 0, kInf, {}};
   const unsigned dim = static_cast<unsigned>(parameters.size());
   const std::vector<double> lo(dim, 0.0), hi(dim, 1.0);
   std::vector<double> u(dim, 0.5);
