@@ -1,5 +1,6 @@
 #include "rths/core/recording.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -29,6 +30,19 @@ bool Recording::Commit() noexcept {
   for (std::size_t c = 0; c < data_.size(); ++c) data_[c][size_] = pending_[c];
   ++size_;
   return true;
+}
+
+Recording Recording::Head(std::size_t n) const {
+  Recording r;
+  r.names_ = names_;
+  r.units_ = units_;
+  r.descriptions_ = descriptions_;
+  r.size_ = std::min(n, size_);
+  r.capacity_ = r.size_;
+  r.data_.reserve(data_.size());
+  for (const auto& d : data_) r.data_.emplace_back(d.begin(), d.begin() + static_cast<std::ptrdiff_t>(r.size_));
+  r.pending_.assign(names_.size(), std::nan(""));
+  return r;
 }
 
 Recording::Channel Recording::Find(std::string_view name) const {

@@ -40,6 +40,8 @@ class Recording {
   // Handle of a channel by name, or -1.
   Channel Find(std::string_view name) const;
   void Clear() noexcept { size_ = 0; overflows_ = 0; }
+  // A copy holding the channels and the first min(n, size()) samples (configure/report time).
+  Recording Head(std::size_t n) const;
 
  private:
   std::vector<std::string> names_, units_, descriptions_;

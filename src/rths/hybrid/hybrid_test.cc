@@ -21,6 +21,11 @@ HybridTest::HybridTest(TestParts parts) : p_(std::move(parts)) {
   aabs_.setZero(n_);
   y_.setZero(n_ + 2);
   failsafe_ = Failsafe(p_.failsafe, p_.time.dt());
+  if (!(p_.safe_ramp_s >= 0.0)) throw std::invalid_argument("HybridTest: safe_ramp_s < 0");
+  ramp_ticks_ = static_cast<Tick>(std::llround(p_.safe_ramp_s * p_.time.rate_hz()));
+  if (!p_.lab)
+    p_.lab = std::make_unique<EmulatedLab>(p_.time.dt(), p_.damper_substeps, p_.actuator.get(), p_.damper.get(),
+                                           p_.lvdt.get(), p_.load_cell.get());
 
   // Channels (names and units are the signals.h5 contract read by rths plot).
   ch_.t = rec_.Add("t", "s", "time");
@@ -38,7 +43,8 @@ HybridTest::HybridTest(TestParts parts) : p_(std::move(parts)) {
   ch_.i_cmd = rec_.Add("i_cmd", "A", "commanded damper current");
   ch_.i_coil = rec_.Add("i_coil", "A", "damper coil current");
   ch_.f_des = rec_.Add("f_des", "N", "controller desired damper force (specimen scale)");
-  rec_.Reserve(static_cast<std::size_t>(p_.steps + 1));
+  ch_.safe = rec_.Add("safe_ramp", "1", "1 while the safe stop after a failsafe trip holds the actuator and ramps the current to zero");
+  rec_.Reserve(static_cast<std::size_t>(p_.steps + 1 + ramp_ticks_));
   Reset();
 }
 
@@ -49,13 +55,15 @@ void HybridTest::Reset() {
   stop_ = {};
   rec_.Clear();
   failsafe_.Reset();
-  if (p_.damper) p_.damper->Reset();
-  if (p_.actuator) p_.actuator->Reset();
+  p_.lab->Reset();
   if (p_.compensator) p_.compensator->Reset();
-  if (p_.lvdt) p_.lvdt->Reset();
-  if (p_.load_cell) p_.load_cell->Reset();
   if (p_.controller) p_.controller->Reset();
+  lab_cmd_ = {};
+  lab_fb_ = {};
   specimen_motion_ = {};
+  ramp_left_ = 0;
+  in_ramp_ = false;
+  pending_reason_ = {};
   aabs_.setZero();
   d_hist_[0] = d_hist_[1] = d_hist_[2] = 0.0;
   target_ = command_ = measured_x_ = measured_f_ = true_f_ = 0;
@@ -72,19 +80,55 @@ void HybridTest::Reset() {
   RecordSample();
 }
 
+void HybridTest::SetLab(std::unique_ptr<LabSide> lab) {
+  if (!lab) throw std::invalid_argument("HybridTest::SetLab: null lab");
+  p_.lab = std::move(lab);
+  Reset();
+}
+
 void HybridTest::RequestStop(const char* reason) noexcept { stop_requested_ = reason; }
+
+bool HybridTest::Finish(std::string_view reason) noexcept {
+  stopped_ = true;
+  stop_.reason = reason;
+  stop_.tick = k_;
+  stop_.time_s = p_.time.TimeOf(k_);
+  stop_.safe_ramp_s = 0.0;
+  return false;
+}
+
+// One step of the safe stop: the lab holds the actuator at the position measured at the trip and
+// the current goes linearly to zero; the numerical model is frozen.
+bool HybridTest::SafeRampStep() noexcept {
+  const double s = static_cast<double>(ramp_left_ - 1) / static_cast<double>(ramp_ticks_);
+  current_cmd_ = ramp_current0_ * s;
+  lab_cmd_ = {hold_x_, 0.0, 0.0, current_cmd_};
+  command_ = hold_x_;
+  const LabStatus st = p_.lab->Exchange(k_, lab_cmd_, lab_fb_);
+  measured_x_ = lab_fb_.displacement_m;
+  measured_f_ = lab_fb_.force_N;
+  true_f_ = lab_fb_.force_true_N;
+  specimen_motion_ = {lab_fb_.displacement_m, lab_fb_.velocity_m_s, lab_fb_.acceleration_m_s2};
+  ++k_;
+  --ramp_left_;
+  RecordSample();
+  if (ramp_left_ == 0 || st == LabStatus::kLost) {
+    stopped_ = true;
+    stop_.reason = pending_reason_;
+    stop_.tick = trip_tick_;
+    stop_.time_s = trip_time_;
+    stop_.safe_ramp_s = p_.time.TimeOf(k_) - trip_time_;
+    return false;
+  }
+  return true;
+}
 
 bool HybridTest::Step() noexcept {
   if (stopped_) return false;
+  if (ramp_left_ > 0) return SafeRampStep();
   const char* why = stop_requested_.load();
   if (!why && external_stop_) why = external_stop_->load();
-  if (why) {
-    stopped_ = true;
-    stop_.reason = why;
-    stop_.tick = k_;
-    stop_.time_s = p_.time.TimeOf(k_);
-    return false;
-  }
+  if (why) return Finish(why);
   const double dt = p_.time.dt();
   const auto& s = *p_.structure;
   const double fs = p_.scaling.force, ds = p_.scaling.displacement;
@@ -116,37 +160,20 @@ bool HybridTest::Step() noexcept {
   d_hist_[0] = d1;
   target_ = target.x;
 
-  // 4. Transfer system.
-  Motion next_motion;
+  // 4. Transfer system, model side: the compensator turns the target into the actuator command
+  // from the last measured displacement and coil current.
   if (p_.actuator) {
-    command_ = p_.compensator ? p_.compensator->Command(target, measured_x_, p_.damper ? p_.damper->current() : 0.0)
-                              : target.x;
-    p_.actuator->Advance(dt, command_, true_f_, p_.damper ? p_.damper->current() : 0.0);
-    next_motion = p_.actuator->motion();
+    command_ = p_.compensator ? p_.compensator->Command(target, measured_x_, lab_fb_.coil_current_A) : target.x;
   } else {
     command_ = target.x;
-    next_motion = target;
   }
-
-  // 5. Specimen.
-  if (p_.damper) {
-    const int n_sub = p_.damper_substeps;
-    const double h = dt / n_sub;
-    Motion m0 = specimen_motion_;
-    for (int j = 1; j <= n_sub; ++j) {
-      Motion m1 = Lerp(specimen_motion_, next_motion, static_cast<double>(j) / n_sub);
-      p_.damper->Advance(h, m0, m1, current_cmd_);
-      m0 = m1;
-    }
-    true_f_ = p_.damper->force();
-  } else {
-    true_f_ = 0.0;
-  }
-  specimen_motion_ = next_motion;
-
-  // 6. Instrumentation.
-  measured_x_ = p_.lvdt ? p_.lvdt->Measure(next_motion.x) : next_motion.x;
-  measured_f_ = p_.damper ? (p_.load_cell ? p_.load_cell->Measure(true_f_, next_motion.a) : true_f_) : 0.0;
+  // 4–6. Lab side: actuator, specimen, instrumentation.
+  lab_cmd_ = {command_, target.v, target.a, current_cmd_};
+  const LabStatus lab_status = p_.lab->Exchange(k_, lab_cmd_, lab_fb_);
+  true_f_ = lab_fb_.force_true_N;
+  specimen_motion_ = {lab_fb_.displacement_m, lab_fb_.velocity_m_s, lab_fb_.acceleration_m_s2};
+  measured_x_ = lab_fb_.displacement_m;
+  measured_f_ = p_.damper ? lab_fb_.force_N : 0.0;
 
   // 7. Numerical substructure, second half.
   s.Load(fs * measured_f_, ag_next, p_next_);
@@ -169,23 +196,24 @@ bool HybridTest::Step() noexcept {
   for (int i = 0; i < n_; ++i) resp = std::max(resp, std::abs(x(i)));
   if (!std::isfinite(x.sum())) resp = std::nan("");
   // The failsafe sees what a rig controller sees: the measured displacement and force.
-  Trip trip = failsafe_.Check(measured_x_, next_motion.v, measured_f_,
+  Trip trip = failsafe_.Check(measured_x_, specimen_motion_.v, measured_f_,
                               p_.actuator ? measured_x_ - target_ : 0.0, resp);
   RecordSample();
+  if (lab_status == LabStatus::kLost) return Finish("failsafe:link");
   if (trip != Trip::kNone) {
-    stopped_ = true;
-    stop_.reason = TripReason(trip);
-    stop_.tick = k_;
-    stop_.time_s = p_.time.TimeOf(k_);
-    return false;
+    if (ramp_ticks_ == 0) return Finish(TripReason(trip));
+    // Safe stop: hold the actuator where it was last measured (or at rest if that is not finite)
+    // and ramp the current to zero.
+    pending_reason_ = TripReason(trip);
+    trip_tick_ = k_;
+    trip_time_ = p_.time.TimeOf(k_);
+    hold_x_ = std::isfinite(measured_x_) ? measured_x_ : 0.0;
+    ramp_current0_ = std::isfinite(current_cmd_) ? current_cmd_ : 0.0;
+    ramp_left_ = ramp_ticks_;
+    in_ramp_ = true;
+    return true;
   }
-  if (k_ >= p_.steps) {
-    stopped_ = true;
-    stop_.reason = "completed";
-    stop_.tick = k_;
-    stop_.time_s = p_.time.TimeOf(k_);
-    return false;
-  }
+  if (k_ >= p_.steps) return Finish("completed");
   return true;
 }
 
@@ -209,8 +237,9 @@ void HybridTest::RecordSample() noexcept {
   rec_.Set(ch_.fd, true_f_);
   rec_.Set(ch_.fm, measured_f_);
   rec_.Set(ch_.i_cmd, current_cmd_);
-  rec_.Set(ch_.i_coil, p_.damper ? p_.damper->current() : 0.0);
+  rec_.Set(ch_.i_coil, p_.damper ? lab_fb_.coil_current_A : 0.0);
   rec_.Set(ch_.f_des, desired_force_);
+  rec_.Set(ch_.safe, in_ramp_ ? 1.0 : 0.0);
   rec_.Commit();
 }
 

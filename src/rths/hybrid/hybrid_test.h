@@ -19,6 +19,15 @@
 //   7. numerical substructure, second half: Correct with p_{k+1} = G s_f F_m − M L x''_g,k+1;
 //   8. controller: y_{k+1} = [x''_abs (n), d, F_m] → current command i_{k+1};
 //   9. failsafe, then record sample k+1.
+// Steps 4 (the actuator part) to 6 are the lab side (lab_side.h): the emulated lab in this
+// process, or an `rths lab` process over the lab link; the compensator stays on the model side.
+//
+// Safe stop: when the failsafe trips, the loop does not stop at once. For `safe_ramp_s` it keeps
+// stepping the lab with the actuator held at its last measured position and the damper current
+// ramped linearly to zero, the numerical model frozen (the samples are recorded with
+// safe_ramp = 1); then it stops with the trip's reason, stop.time_s being the trip time. A lost
+// lab link (failsafe:link) cannot be ramped through: the loop stops at once and the rig holds on
+// its own (docs/lab-link.md).
 // Step() allocates nothing, takes no lock and does no I/O (a test proves it).
 #pragma once
 
@@ -38,6 +47,7 @@
 #include "rths/core/time.h"
 #include "rths/dampers/damper.h"
 #include "rths/hybrid/failsafe.h"
+#include "rths/hybrid/lab_side.h"
 #include "rths/integrators/structural_integrator.h"
 #include "rths/structures/linear_mdof.h"
 
@@ -58,6 +68,7 @@ struct TestParts {
   std::unique_ptr<compensation::Compensator> compensator;  // null: command = target
   std::unique_ptr<actuators::DisplacementSensor> lvdt;    // null: ideal
   std::unique_ptr<actuators::LoadCell> load_cell;         // null: ideal
+  std::unique_ptr<LabSide> lab;                           // null: EmulatedLab over the parts above
   std::unique_ptr<control::Controller> controller;        // null: zero command
   std::vector<double> ground_accel;                       // m/s^2 at t_k, k = 0..steps
   TimeBase time{1024.0};
@@ -65,14 +76,16 @@ struct TestParts {
   int damper_substeps = 1;
   InterfaceScaling scaling;
   FailsafeConfig failsafe;
+  double safe_ramp_s = 0.5;  // safe stop after a failsafe trip (0: stop at once)
 };
 
 struct StopInfo {
   // completed | failsafe:<limit> | signal | operator: always a static string, so setting it in
   // the step path allocates nothing.
   std::string_view reason = "completed";
-  double time_s = 0.0;
+  double time_s = 0.0;  // when the stop was decided (a trip's time, before the safe ramp)
   Tick tick = 0;
+  double safe_ramp_s = 0.0;  // length of the safe ramp that followed (0: none)
 };
 
 class HybridTest {
@@ -97,9 +110,15 @@ class HybridTest {
   const TestParts& parts() const { return p_; }
   bool has_damper() const { return p_.damper != nullptr; }
   bool has_transfer_system() const { return p_.actuator != nullptr; }
+  // Replaces the lab side (e.g. by the lab-link client); call before Run. Resets the test.
+  void SetLab(std::unique_ptr<LabSide> lab);
+  // Recording capacity: steps + 1 samples plus the safe ramp.
+  std::size_t capacity() const { return rec_.capacity(); }
 
  private:
   void RecordSample() noexcept;
+  bool Finish(std::string_view reason) noexcept;  // sets stop_ and returns false
+  bool SafeRampStep() noexcept;
 
   TestParts p_;
   Recording rec_;
@@ -117,10 +136,18 @@ class HybridTest {
   double d_hist_[3] = {0, 0, 0};  // target interface displacement at t_k, t_{k-1}, t_{k-2}
   double target_ = 0, command_ = 0, measured_x_ = 0, measured_f_ = 0, true_f_ = 0;
   double current_cmd_ = 0, desired_force_ = 0;
+  LabCommand lab_cmd_;
+  LabFeedback lab_fb_;
+  // Safe stop after a trip.
+  Tick ramp_ticks_ = 0, ramp_left_ = 0;
+  std::string_view pending_reason_;
+  double ramp_current0_ = 0, hold_x_ = 0, trip_time_ = 0;
+  Tick trip_tick_ = 0;
+  bool in_ramp_ = false;
 
   // Recording channel handles.
   struct Channels {
-    int t, ag, xd, xc, xm, vm, fd, fm, i_cmd, i_coil, f_des;
+    int t, ag, xd, xc, xm, vm, fd, fm, i_cmd, i_coil, f_des, safe;
     std::vector<int> x, drift, v, aabs;
   } ch_{};
 };

@@ -471,6 +471,7 @@ BuiltTest BuildTest(const Scenario& s) {
   fc.growth_windows = static_cast<int>(fsr.Integer("growth_windows", fc.growth_windows, 1, 1000));
   fc.error_floor_m = fsr.Number("error_floor_mm", fc.error_floor_m / kMm, 0.0, 1e6) * kMm;
   fc.response_floor_m = fsr.Number("response_floor_mm", fc.response_floor_m / kMm, 0.0, 1e6) * kMm;
+  p.safe_ramp_s = fsr.Number("safe_ramp_s", p.safe_ramp_s, 0.0, 60.0);
   fsr.CheckUnknown();
   r.CheckUnknown();
   return b;

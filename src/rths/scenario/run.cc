@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "rths/analysis/metrics.h"
 #include "rths/core/error.h"
@@ -112,8 +113,13 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
                      {"pga_g", info.excitation_pga_g},
                      {"record_dt_s", info.excitation_dt_s},
                      {"resample", info.resample}};
-  j["stop"] = {{"reason", std::string(stop.reason)}, {"time_s", stop.time_s}};
-  j["peaks"] = Peaks(test.recording(), floors, has_damper);
+  j["stop"] = {{"reason", std::string(stop.reason)}, {"time_s", stop.time_s}, {"safe_ramp_s", stop.safe_ramp_s}};
+  // Peaks and tracking criteria describe the test up to its stop; the samples of a safe ramp
+  // after a trip (recorded, safe_ramp = 1) are not part of them.
+  std::optional<Recording> head;
+  if (stop.safe_ramp_s > 0) head = test.recording().Head(static_cast<std::size_t>(stop.tick) + 1);
+  const Recording& judged = head ? *head : test.recording();
+  j["peaks"] = Peaks(judged, floors, has_damper);
 
   if (has_ts) {
     std::unique_ptr<hybrid::HybridTest> ref;
@@ -130,7 +136,7 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
     // A test stopped within its first steps has too short a record for the criteria (J1 needs
     // 50 ms); that is reported, never turned into a bad-input error.
     try {
-      j["tracking"] = Tracking(test.recording(), ref ? &ref->recording() : nullptr, floors, test.parts().time.dt());
+      j["tracking"] = Tracking(judged, ref ? &ref->recording() : nullptr, floors, test.parts().time.dt());
     } catch (const ConfigError& e) {
       j["tracking"] = {{"note", std::string("tracking criteria not computed: ") + e.what()}};
     }

@@ -6,6 +6,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "rths/actuators/first_order_delay_actuator.h"
+#include "rths/control/semi_active.h"
 #include "rths/core/testing/limit_malloc.h"
 #include "rths/dampers/linear_viscous.h"
 #include "rths/integrators/structural_integrator.h"
@@ -163,10 +164,46 @@ TEST(HybridTest, StrokeLimitTripsTheFailsafeWithReasonAndTime) {
   EXPECT_EQ(stop.reason, "failsafe:stroke");
   EXPECT_GT(stop.time_s, 0.0);
   EXPECT_LT(stop.time_s, 8000 / 1024.0);
-  // The recording holds everything up to and including the tripping sample.
-  EXPECT_EQ(test.recording().size(), static_cast<std::size_t>(stop.tick + 1));
-  auto xm = test.recording().data(test.recording().Find("xm"));
-  EXPECT_GT(std::abs(xm.back()), 1e-3);
+  // The recording holds everything up to and including the tripping sample, then the safe ramp
+  // (0.5 s by default: 512 samples at 1024 Hz).
+  const auto& rec = test.recording();
+  const auto trip = static_cast<std::size_t>(stop.tick);
+  ASSERT_EQ(rec.size(), trip + 1 + 512);
+  EXPECT_DOUBLE_EQ(stop.safe_ramp_s, 0.5);
+  auto xm = rec.data(rec.Find("xm"));
+  EXPECT_GT(std::abs(xm[trip]), 1e-3);
+  auto safe = rec.data(rec.Find("safe_ramp"));
+  EXPECT_EQ(safe[trip], 0.0);
+  EXPECT_EQ(safe[trip + 1], 1.0);
+  EXPECT_EQ(safe.back(), 1.0);
+}
+
+// The safe stop holds the actuator at the position measured at the trip (a first-order actuator
+// without delay settles on it) and ramps the current linearly to zero; the numerical model is
+// frozen meanwhile.
+TEST(HybridTest, SafeRampHoldsTheActuatorAndRampsTheCurrentToZero) {
+  TestParts p = BaseParts("cr", 1024, 8000);
+  p.damper = std::make_unique<dampers::LinearViscous>(dampers::LinearViscousParams{1e5, 0});
+  p.actuator = std::make_unique<actuators::FirstOrderDelayActuator>(actuators::FirstOrderDelayActuator::Params{0.01, 0.0}, 1.0 / 1024);
+  p.controller = std::make_unique<control::PassiveController>("passive", 2.0);
+  p.failsafe.stroke_m = 1e-3;
+  p.safe_ramp_s = 0.25;
+  HybridTest test(std::move(p));
+  auto stop = test.Run();
+  ASSERT_EQ(stop.reason, "failsafe:stroke");
+  const auto& rec = test.recording();
+  const auto trip = static_cast<std::size_t>(stop.tick);
+  ASSERT_EQ(rec.size(), trip + 1 + 256);
+  auto xc = rec.data(rec.Find("xc")), xm = rec.data(rec.Find("xm")), i = rec.data(rec.Find("i_cmd"));
+  auto x1 = rec.data(rec.Find("x1"));
+  for (std::size_t k = trip + 1; k < rec.size(); ++k) {
+    EXPECT_DOUBLE_EQ(xc[k], xm[trip]);  // held at the measured position
+    EXPECT_DOUBLE_EQ(x1[k], x1[trip]);  // model frozen
+    const double expected = 2.0 * static_cast<double>(rec.size() - 1 - k) / 256.0;
+    EXPECT_NEAR(i[k], expected, 1e-12) << k;
+  }
+  EXPECT_EQ(i.back(), 0.0);
+  EXPECT_NEAR(xm.back(), xm[trip], 1e-3 * std::abs(xm[trip]));  // settled on the hold (τ = 10 ms)
 }
 
 // Delay on a stiff specimen acts as negative damping (the classic RTHS instability): the
