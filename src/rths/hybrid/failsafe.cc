@@ -11,6 +11,7 @@ std::string_view TripReason(Trip t) {
     case Trip::kStroke: return "failsafe:stroke";
     case Trip::kVelocity: return "failsafe:velocity";
     case Trip::kForce: return "failsafe:force";
+    case Trip::kEnvelope: return "failsafe:envelope";
     case Trip::kResponse: return "failsafe:response";
     case Trip::kNonFinite: return "failsafe:nonfinite";
     case Trip::kInstability: return "failsafe:instability";
@@ -46,6 +47,10 @@ Trip Failsafe::Check(double ax, double av, double f, double err, double resp) no
   if (std::abs(ax) > c_.stroke_m) return Trip::kStroke;
   if (std::abs(av) > c_.velocity_mps) return Trip::kVelocity;
   if (std::abs(f) > c_.force_N) return Trip::kForce;
+  if (std::isfinite(c_.envelope_force_N) && std::isfinite(c_.envelope_velocity_mps)) {
+    const double r = av / c_.envelope_velocity_mps;
+    if (std::abs(f) / c_.envelope_force_N + r * r > c_.envelope_limit) return Trip::kEnvelope;
+  }
   if (resp > c_.response_m) return Trip::kResponse;
   if (!c_.detect_instability) return Trip::kNone;
   error_.current = std::max(error_.current, std::abs(err));

@@ -3,6 +3,9 @@
 // Checked once per loop step, allocation-free:
 //   - limits: |actuator displacement| ≤ stroke, |actuator velocity| ≤ velocity, |measured force|
 //     ≤ force (specimen scale), |any structural displacement| ≤ response;
+//   - the actuator's capacity envelope (actuators/performance_envelope.h): the utilization
+//     U = |F|/F_max + (v/v_max)² above `envelope_limit` (off unless envelope_force_N and
+//     envelope_velocity_mps are both set);
 //   - non-finite values anywhere in the checked signals;
 //   - instability: the peak of the interface tracking error |x_m − x_t| and the peak of the
 //     structural response max_i |x_i| are taken over consecutive windows of `window_s`; the test
@@ -11,7 +14,9 @@
 //     exponential growth is what a delay-induced instability looks like; an earthquake's build-up
 //     is bounded and does not keep multiplying window after window.
 // The trip reason is one of the summary.json stop.reason values: failsafe:stroke,
-// failsafe:velocity, failsafe:force, failsafe:response, failsafe:nonfinite, failsafe:instability.
+// failsafe:velocity, failsafe:force, failsafe:envelope, failsafe:response, failsafe:nonfinite,
+// failsafe:instability. The real-time and lab modes add failsafe:overrun (the executive's
+// consecutive-overrun abort) and failsafe:link (the lab link lost).
 #pragma once
 
 #include <cstdint>
@@ -26,6 +31,9 @@ struct FailsafeConfig {
   double velocity_mps = kInf;
   double force_N = kInf;
   double response_m = kInf;
+  double envelope_force_N = kInf;      // F_max of the capacity envelope
+  double envelope_velocity_mps = kInf; // v_max of the capacity envelope
+  double envelope_limit = 1.0;         // trip when U exceeds it
   bool detect_instability = true;
   double window_s = 0.5;
   double growth_factor = 1.5;
@@ -34,7 +42,7 @@ struct FailsafeConfig {
   double response_floor_m = 0.05;
 };
 
-enum class Trip : std::uint8_t { kNone, kStroke, kVelocity, kForce, kResponse, kNonFinite, kInstability };
+enum class Trip : std::uint8_t { kNone, kStroke, kVelocity, kForce, kEnvelope, kResponse, kNonFinite, kInstability };
 
 std::string_view TripReason(Trip t);  // "failsafe:stroke", ...; "" for kNone
 

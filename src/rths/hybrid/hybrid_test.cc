@@ -52,6 +52,7 @@ void HybridTest::Reset() {
   k_ = 0;
   stopped_ = false;
   stop_requested_ = nullptr;
+  trip_requested_ = nullptr;
   stop_ = {};
   rec_.Clear();
   failsafe_.Reset();
@@ -97,6 +98,19 @@ bool HybridTest::Finish(std::string_view reason) noexcept {
   return false;
 }
 
+// Safe stop: hold the actuator where it was last measured (or at rest if that is not finite)
+// and ramp the current to zero.
+bool HybridTest::BeginSafeStop(std::string_view reason) noexcept {
+  pending_reason_ = reason;
+  trip_tick_ = k_;
+  trip_time_ = p_.time.TimeOf(k_);
+  hold_x_ = std::isfinite(measured_x_) ? measured_x_ : 0.0;
+  ramp_current0_ = std::isfinite(current_cmd_) ? current_cmd_ : 0.0;
+  ramp_left_ = ramp_ticks_;
+  in_ramp_ = true;
+  return true;
+}
+
 // One step of the safe stop: the lab holds the actuator at the position measured at the trip and
 // the current goes linearly to zero; the numerical model is frozen.
 bool HybridTest::SafeRampStep() noexcept {
@@ -126,6 +140,11 @@ bool HybridTest::SafeRampStep() noexcept {
 bool HybridTest::Step() noexcept {
   if (stopped_) return false;
   if (ramp_left_ > 0) return SafeRampStep();
+  if (const char* trip = trip_requested_.load()) {
+    if (ramp_ticks_ == 0) return Finish(trip);
+    BeginSafeStop(trip);
+    return SafeRampStep();
+  }
   const char* why = stop_requested_.load();
   if (!why && external_stop_) why = external_stop_->load();
   if (why) return Finish(why);
@@ -202,16 +221,7 @@ bool HybridTest::Step() noexcept {
   if (lab_status == LabStatus::kLost) return Finish("failsafe:link");
   if (trip != Trip::kNone) {
     if (ramp_ticks_ == 0) return Finish(TripReason(trip));
-    // Safe stop: hold the actuator where it was last measured (or at rest if that is not finite)
-    // and ramp the current to zero.
-    pending_reason_ = TripReason(trip);
-    trip_tick_ = k_;
-    trip_time_ = p_.time.TimeOf(k_);
-    hold_x_ = std::isfinite(measured_x_) ? measured_x_ : 0.0;
-    ramp_current0_ = std::isfinite(current_cmd_) ? current_cmd_ : 0.0;
-    ramp_left_ = ramp_ticks_;
-    in_ramp_ = true;
-    return true;
+    return BeginSafeStop(TripReason(trip));
   }
   if (k_ >= p_.steps) return Finish("completed");
   return true;

@@ -101,6 +101,9 @@ class HybridTest {
   // Asks the loop to stop at the next step; safe to call from another thread or a signal
   // handler. reason: a static string such as "signal" or "operator".
   void RequestStop(const char* reason) noexcept;
+  // Asks for a failsafe trip at the next step (e.g. "failsafe:overrun" from the real-time
+  // executive): the safe stop runs, then the test stops with that reason. Thread-safe.
+  void RequestTrip(const char* reason) noexcept { trip_requested_ = reason; }
   // Also stop when *flag becomes non-null (e.g. set by a SIGINT handler to "signal").
   void WatchStopFlag(const std::atomic<const char*>* flag) noexcept { external_stop_ = flag; }
 
@@ -119,6 +122,7 @@ class HybridTest {
   void RecordSample() noexcept;
   bool Finish(std::string_view reason) noexcept;  // sets stop_ and returns false
   bool SafeRampStep() noexcept;
+  bool BeginSafeStop(std::string_view reason) noexcept;
 
   TestParts p_;
   Recording rec_;
@@ -127,6 +131,7 @@ class HybridTest {
   Tick k_ = 0;
   bool stopped_ = false;
   std::atomic<const char*> stop_requested_{nullptr};
+  std::atomic<const char*> trip_requested_{nullptr};
   const std::atomic<const char*>* external_stop_ = nullptr;
   int n_ = 0;
 

@@ -472,6 +472,12 @@ BuiltTest BuildTest(const Scenario& s) {
   fc.error_floor_m = fsr.Number("error_floor_mm", fc.error_floor_m / kMm, 0.0, 1e6) * kMm;
   fc.response_floor_m = fsr.Number("response_floor_mm", fc.response_floor_m / kMm, 0.0, 1e6) * kMm;
   p.safe_ramp_s = fsr.Number("safe_ramp_s", p.safe_ramp_s, 0.0, 60.0);
+  if (fsr.Has("envelope_force_kN") != fsr.Has("envelope_velocity_mm_s"))
+    fsr.Fail(fsr.Has("envelope_force_kN") ? "envelope_velocity_mm_s" : "envelope_force_kN",
+             "the capacity envelope needs both envelope_force_kN and envelope_velocity_mm_s");
+  fc.envelope_force_N = fsr.Number("envelope_force_kN", std::numeric_limits<double>::infinity(), 1e-6, 1e9) * kKN;
+  fc.envelope_velocity_mps = fsr.Number("envelope_velocity_mm_s", std::numeric_limits<double>::infinity(), 1e-6, 1e9) * kMm;
+  fc.envelope_limit = fsr.Number("envelope_limit", fc.envelope_limit, 1e-3, 10.0);
   fsr.CheckUnknown();
   r.CheckUnknown();
   return b;

@@ -50,5 +50,29 @@ TEST(Failsafe, SustainedExponentialGrowthTripsButABoundedBuildUpDoesNot) {
   }
 }
 
+// The capacity envelope U = |F|/F_max + (v/v_max)² (seed 000 Fig. 9): points inside the
+// parabola pass, points just outside trip, and it is off unless both capacities are given.
+TEST(Failsafe, CapacityEnvelopeTripsOutsideTheParabola) {
+  FailsafeConfig c;
+  c.detect_instability = false;
+  c.envelope_force_N = 50e3;
+  c.envelope_velocity_mps = 0.5;
+  Failsafe f(c, 1e-3);
+  // On the boundary at half the stall force: v = v_max sqrt(1/2).
+  const double v_edge = 0.5 * std::sqrt(0.5);
+  EXPECT_EQ(f.Check(0, 0.999 * v_edge, 25e3, 0, 0), Trip::kNone);
+  EXPECT_EQ(f.Check(0, -1.001 * v_edge, -25e3, 0, 0), Trip::kEnvelope);
+  EXPECT_EQ(TripReason(Trip::kEnvelope), "failsafe:envelope");
+  c.envelope_limit = 0.75;  // the 75 % rule
+  Failsafe g(c, 1e-3);
+  EXPECT_EQ(g.Check(0, 0, 0.74 * 50e3, 0, 0), Trip::kNone);
+  EXPECT_EQ(g.Check(0, 0, 0.76 * 50e3, 0, 0), Trip::kEnvelope);
+  FailsafeConfig off;
+  off.detect_instability = false;
+  off.envelope_force_N = 50e3;  // velocity capacity missing: no envelope check
+  Failsafe h(off, 1e-3);
+  EXPECT_EQ(h.Check(0, 10.0, 49e3, 0, 0), Trip::kNone);
+}
+
 }  // namespace
 }  // namespace rths::hybrid

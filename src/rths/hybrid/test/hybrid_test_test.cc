@@ -223,6 +223,24 @@ TEST(HybridTest, DelayInstabilityIsDetected) {
   EXPECT_EQ(ok.Run().reason, "completed");
 }
 
+// An external trip (the real-time executive's overrun abort, a link fault) goes through the
+// same safe stop and ends with its reason.
+TEST(HybridTest, RequestTripRunsTheSafeStopAndStopsWithTheReason) {
+  TestParts p = BaseParts("cr", 1024, 5000);
+  p.damper = std::make_unique<dampers::LinearViscous>(dampers::LinearViscousParams{1e5, 0});
+  p.safe_ramp_s = 0.125;
+  HybridTest test(std::move(p));
+  for (int k = 0; k < 100; ++k) ASSERT_TRUE(test.Step());
+  test.RequestTrip("failsafe:overrun");
+  int ramp = 0;
+  while (test.Step()) ++ramp;
+  EXPECT_EQ(ramp + 1, 128);
+  EXPECT_EQ(test.stop().reason, "failsafe:overrun");
+  EXPECT_NEAR(test.stop().time_s, 100 / 1024.0, 1e-12);
+  EXPECT_NEAR(test.stop().safe_ramp_s, 0.125, 1e-12);
+  EXPECT_EQ(test.recording().size(), 101u + 128u);
+}
+
 TEST(HybridTest, RequestStopEndsTheRunWithTheGivenReason) {
   TestParts p = BaseParts("cr", 1024, 5000);
   HybridTest test(std::move(p));
