@@ -28,6 +28,7 @@ bool Recording::Commit() noexcept {
   }
   for (std::size_t c = 0; c < data_.size(); ++c) data_[c][size_] = pending_[c];
   ++size_;
+  if (sink_) sink_->OnCommit(pending_);
   return true;
 }
 

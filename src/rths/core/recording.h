@@ -3,6 +3,10 @@
 // Channels are declared at configure time with a capacity (number of samples); the step path
 // writes one value per channel per sample through integer handles (Set, Commit), which never
 // allocates. Writers (HDF5, CSV, .mat) read the committed samples afterwards.
+//
+// An optional RecordingSink sees every committed row as it is stored (all channels, in channel
+// order): the real-time journal (runtime/journal.h) attaches one to stream samples to disk while
+// the test runs. Without a sink, Commit is unchanged (one extra branch).
 #pragma once
 
 #include <cstddef>
@@ -11,6 +15,13 @@
 #include <vector>
 
 namespace rths {
+
+// Receives each committed row on the step path: must not allocate, lock, block or throw.
+class RecordingSink {
+ public:
+  virtual ~RecordingSink() = default;
+  virtual void OnCommit(std::span<const double> row) noexcept = 0;
+};
 
 class Recording {
  public:
@@ -23,8 +34,13 @@ class Recording {
 
   // Step path: write the value of one channel for the sample being built, then Commit it.
   void Set(Channel c, double value) noexcept { pending_[static_cast<std::size_t>(c)] = value; }
-  // Appends the pending sample; returns false (and counts an overflow) when full.
+  // Appends the pending sample; returns false (and counts an overflow) when full. After the row
+  // is stored, the attached sink (if any) receives it; a row that overflowed is not passed on.
   bool Commit() noexcept;
+  // Attaches (or with nullptr detaches) a sink; not owned, must outlive its attachment.
+  // Configure time only.
+  void AttachSink(RecordingSink* s) noexcept { sink_ = s; }
+  RecordingSink* sink() const noexcept { return sink_; }
 
   std::size_t size() const { return size_; }
   std::size_t capacity() const { return capacity_; }
@@ -45,6 +61,7 @@ class Recording {
   std::vector<std::string> names_, units_, descriptions_;
   std::vector<std::vector<double>> data_;
   std::vector<double> pending_;
+  RecordingSink* sink_ = nullptr;
   std::size_t size_ = 0, capacity_ = 0, overflows_ = 0;
 };
 

@@ -51,6 +51,8 @@ TEST(AllocationCounter, CountsHeapAllocations) {
 
 #include "rths/core/recording.h"
 
+#include <array>
+
 namespace rths {
 namespace {
 
@@ -72,6 +74,48 @@ TEST(Recording, CommitsSamplesWithoutAllocatingAndCountsOverflow) {
   EXPECT_EQ(r.Find("b"), b);
   EXPECT_EQ(r.Find("zz"), -1);
   EXPECT_EQ(r.unit(a), "m");
+}
+
+// A sink that keeps the rows it receives in preallocated storage.
+class CapturingSink : public RecordingSink {
+ public:
+  void OnCommit(std::span<const double> row) noexcept override {
+    if (n_ < rows_.size() && row.size() == 2) rows_[n_++] = {row[0], row[1]};
+    widths_ok_ = widths_ok_ && row.size() == 2;
+  }
+  std::array<std::array<double, 2>, 8> rows_{};
+  std::size_t n_ = 0;
+  bool widths_ok_ = true;
+};
+
+TEST(Recording, SinkSeesEveryStoredRowInChannelOrderAndNotTheOverflowedOnes) {
+  Recording r;
+  auto a = r.Add("a", "m", "first");
+  auto b = r.Add("b", "N", "second");
+  r.Reserve(3);
+  CapturingSink sink;
+  r.AttachSink(&sink);
+  testing::AllocationCounter c;
+  for (int k = 0; k < 5; ++k) {
+    r.Set(b, 10.0 * k);  // set out of channel order: the row is still [a, b]
+    r.Set(a, k);
+    EXPECT_EQ(r.Commit(), k < 3);
+  }
+  EXPECT_EQ(c.count(), 0u);
+  EXPECT_TRUE(sink.widths_ok_);
+  ASSERT_EQ(sink.n_, 3u);  // the two overflowed commits are not passed on
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_EQ(sink.rows_[k][0], k);
+    EXPECT_EQ(sink.rows_[k][1], 10.0 * k);
+  }
+  // Detached: storage goes on, the sink sees nothing more.
+  r.Clear();
+  r.AttachSink(nullptr);
+  r.Set(a, 7);
+  r.Set(b, 8);
+  EXPECT_TRUE(r.Commit());
+  EXPECT_EQ(sink.n_, 3u);
+  EXPECT_EQ(r.data(a)[0], 7.0);
 }
 
 }  // namespace
