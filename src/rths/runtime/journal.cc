@@ -379,7 +379,8 @@ RecoveredJournal RecoverJournal(const std::string& journal_path) {
     bool torn = false;
     if (left < kRecordOverhead) {
       torn = true;
-      problem = fmt::format("the file ends {} bytes into a record header", left);
+      problem = fmt::format("the file ends inside a record header ({} of {} bytes)", left,
+                            kRecordOverhead);
     } else {
       type = u32_at(pos);
       len = u32_at(pos + 4);

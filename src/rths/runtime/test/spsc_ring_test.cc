@@ -56,7 +56,9 @@ TEST(SpscRing, FullRingDropsAndCountsAndTheGapIsVisibleToTheConsumer) {
 }
 
 // Two threads, 1e6 rows carrying their sequence number: every row arrives once, in order, with
-// its own values, or is counted as dropped.
+// its own values, or is counted as dropped. The producer alternates blocks of 10 000 rows that
+// wait for room (so that both threads run at once on a nearly full ring) with blocks pushed
+// flat out (so that the ring overflows).
 TEST(SpscRing, TwoThreadsEveryRowArrivesInOrderOrIsCountedAsDropped) {
   constexpr std::uint64_t kRows = 1'000'000;
   constexpr std::size_t kChannels = 3;
@@ -65,6 +67,8 @@ TEST(SpscRing, TwoThreadsEveryRowArrivesInOrderOrIsCountedAsDropped) {
   std::thread producer([&] {
     std::array<double, kChannels> row{};
     for (std::uint64_t k = 0; k < kRows; ++k) {
+      if ((k / 10'000) % 2 == 0)
+        while (r.size_approx() >= r.capacity()) std::this_thread::yield();
       row = {double(k), -double(k), 0.5 * double(k)};
       r.TryPush(row);
     }
@@ -93,7 +97,7 @@ TEST(SpscRing, TwoThreadsEveryRowArrivesInOrderOrIsCountedAsDropped) {
   producer.join();
   EXPECT_EQ(bad, 0u);
   EXPECT_EQ(received + r.overflows(), kRows);
-  EXPECT_GT(received, 0u);
+  EXPECT_GE(received, kRows / 2);  // every waiting block arrives whole
   std::printf("received %llu rows in %llu chunks, %llu dropped\n",
               static_cast<unsigned long long>(received), static_cast<unsigned long long>(chunks),
               static_cast<unsigned long long>(r.overflows()));
