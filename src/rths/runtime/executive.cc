@@ -1,10 +1,12 @@
 #include "rths/runtime/executive.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
@@ -245,6 +247,20 @@ RealtimeReport RealtimeExecutive::Run(const std::function<bool()>& step, std::ui
   live_overruns_ = 0;
   live_max_consecutive_ = 0;
 
+  // Power-management QoS: hold /dev/cpu_dma_latency while running (closed on return).
+  struct Fd {
+    int fd = -1;
+    ~Fd() {
+      if (fd >= 0) ::close(fd);
+    }
+  } dma;
+  int dma_errno = 0;
+  if (options_.cpu_dma_latency_us >= 0) {
+    dma.fd = ::open("/dev/cpu_dma_latency", O_RDWR | O_CLOEXEC);
+    const std::int32_t us = options_.cpu_dma_latency_us;
+    if (dma.fd < 0 || ::write(dma.fd, &us, sizeof us) != sizeof us) dma_errno = errno ? errno : EIO;
+  }
+
   Setup setup;
   std::atomic<bool> done{false};
   std::thread thread;
@@ -272,6 +288,10 @@ RealtimeReport RealtimeExecutive::Run(const std::function<bool()>& step, std::ui
   // Privileges the step thread obtained or was refused.
   while (!setup.ready.load(std::memory_order_acquire))
     std::this_thread::sleep_for(std::chrono::microseconds(200));
+  if (dma_errno != 0)
+    warn(fmt::format("/dev/cpu_dma_latency refused ({}): CPU idle states not limited; see "
+                     "docs/realtime.md",
+                     ErrnoName(dma_errno)));
   if (options_.lock_memory && !setup.locked)
     warn(fmt::format("mlockall refused ({}): memory not locked, page faults possible; see "
                      "docs/realtime.md",

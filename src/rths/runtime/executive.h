@@ -27,6 +27,8 @@
 // CAP_SYS_NICE / CAP_IPC_LOCK, EINVAL for a CPU that does not exist, ...) is recorded as a
 // warning in the report and the run goes on without it (SCHED_OTHER, unpinned, unlocked); it
 // never fails the run. Memory stays locked after Run (mlockall is process-wide state).
+// Optionally (cpu_dma_latency_us ≥ 0) Run holds /dev/cpu_dma_latency open at that value while
+// it runs, as cyclictest does; a refusal is a warning too.
 //
 // Statistics use the nearest-rank percentile: for n sorted values x(1) ≤ … ≤ x(n), the p-th
 // percentile is x(⌈p/100 · n⌉) (x(1) for p = 0); mean is the arithmetic mean, max the largest.
@@ -68,6 +70,9 @@ struct RealtimeOptions {
   int priority = 80;              // SCHED_FIFO priority 1..99; 0 = do not ask for SCHED_FIFO
   int cpu = -1;                   // pin the step thread to this CPU (-1: do not pin)
   bool lock_memory = true;        // mlockall(MCL_CURRENT | MCL_FUTURE)
+  // Holds /dev/cpu_dma_latency at this many µs during Run (what cyclictest does: keeps the CPUs
+  // out of deep idle states); -1 leaves it alone.
+  int cpu_dma_latency_us = -1;
   int abort_after_overruns = 10;  // consecutive overruns that abort the run (0: never)
   double warn_every_s = 1.0;      // rate limit of the overrun warnings
   // Called on Run's calling thread (never the step thread) with each warning: refused

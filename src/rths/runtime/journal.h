@@ -85,6 +85,9 @@ class JournalWriter final : public RecordingSink {
 
   const std::string& path() const { return path_; }
   std::uint64_t ring_overflows() const noexcept { return ring_.overflows(); }
+  // Rows waiting in the ring (approximate outside the producer) and its capacity.
+  std::size_t ring_backlog() const noexcept { return ring_.size_approx(); }
+  std::size_t ring_capacity() const noexcept { return ring_.capacity(); }
   // Samples written to the file so far (writer thread's count; any thread).
   std::uint64_t samples_written() const noexcept {
     return samples_written_.load(std::memory_order_relaxed);
