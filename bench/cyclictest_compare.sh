@@ -74,16 +74,24 @@ for interval in (1000, 250, 100):
     total += overflows
     cyc = [nearest_rank(hist, total, p) for p in (50, 99, 99.9)] + [mx]
     b = rths[rate]
-    ours = [b["wake_p50"], b["wake_p99"], b["wake_p999"], b["wake_max"]]
-    rows.append((rate, interval, int(b["steps"]), ours, total, cyc, int(b["overruns"]),
-                 b["jitter_p99"], b["jitter_max"], int(b["sched_fifo"])))
+    every = [b["wake_p50"], b["wake_p99"], b["wake_p999"], b["wake_max"]]
+    slept = [b["slept_wake_p50"], b["slept_wake_p99"], b["slept_wake_p999"], b["slept_wake_max"]]
+    rows.append(dict(rate=rate, interval=interval, steps=int(b["steps"]), slept_n=int(b["slept_steps"]),
+                     every=every, slept=slept, total=total, cyc=cyc, overruns=int(b["overruns"]),
+                     jp99=b["jitter_p99"], jmax=b["jitter_max"], fifo=int(b["sched_fifo"])))
 
-fmt = lambda v: "  ovf" if v is None else f"{v:7.1f}"
+f = lambda v: "    ovf" if v is None else f"{v:7.1f}"
 print()
-print("wake-up latency [µs]          rths executive                 |  cyclictest")
-print("rate      interval  samples   p50     p99    p99.9   max     |  samples   p50     p99    p99.9   max    | rths overruns, jitter p99 / max [µs]")
-for rate, interval, steps, ours, total, cyc, ovr, jp99, jmax, fifo in rows:
-    print(f"{rate:5d} Hz {interval:5d} µs {steps:8d} " + " ".join(fmt(v) for v in ours) +
-          f"  | {total:8d} " + " ".join(fmt(v) for v in cyc) +
-          f"  | {ovr} overruns, {jp99:.1f} / {jmax:.1f}{'' if fifo else '  (SCHED_FIFO refused)'}")
+print("wake-up latency [µs], nearest-rank p50 / p99 / p99.9 / max")
+print(f"{'rate':>8} {'':>10} {'samples':>8} {'p50':>7} {'p99':>7} {'p99.9':>7} {'max':>7}")
+for r in rows:
+    head = f"{r['rate']:5d} Hz"
+    print(f"{head:>8} {'rths':>10} {r['steps']:8d} " + " ".join(f(v) for v in r["every"]) +
+          "   every step (catch-up lag included)")
+    print(f"{'':>8} {'rths':>10} {r['slept_n']:8d} " + " ".join(f(v) for v in r["slept"]) +
+          "   steps that slept (OS wake-up latency)")
+    print(f"{'':>8} {'cyclictest':>10} {r['total']:8d} " + " ".join(f(v) for v in r["cyc"]) +
+          f"   -i {r['interval']}")
+    print(f"{'':>8} {'':>10} rths: {r['overruns']} overruns, period jitter p99 {r['jp99']:.1f} max "
+          f"{r['jmax']:.1f}" + ("" if r["fifo"] else "  (SCHED_FIFO refused)"))
 PY

@@ -4,7 +4,8 @@
 //
 // Each latency benchmark runs the executive for RTHS_RT_BENCH_SECONDS (default 5) seconds with
 // an empty step (the cost of the loop itself, comparable to cyclictest) and reports, as
-// counters in µs: wake_p50, wake_p99, wake_p999, wake_max, jitter_p50 … jitter_max,
+// counters in µs: wake_p50, wake_p99, wake_p999, wake_max (every step, catch-up lag included),
+// slept_wake_p50 … slept_wake_max (steps that slept: the OS wake-up latency), jitter_p50 … jitter_max,
 // compute_p99, plus overruns and sched_fifo (1 when SCHED_FIFO was granted).
 // RTHS_RT_PRIORITY (default 80) and RTHS_RT_CPU (default: not pinned) set the options; like
 // cyclictest, the runs lock memory and hold /dev/cpu_dma_latency at 0.
@@ -54,6 +55,11 @@ void Report(benchmark::State& state, const RealtimeReport& r) {
   c["wake_p99"] = r.wakeup_latency_us.p99;
   c["wake_p999"] = r.wakeup_latency_us.p999;
   c["wake_max"] = r.wakeup_latency_us.max;
+  c["slept_wake_p50"] = r.slept_wakeup_latency_us.p50;
+  c["slept_wake_p99"] = r.slept_wakeup_latency_us.p99;
+  c["slept_wake_p999"] = r.slept_wakeup_latency_us.p999;
+  c["slept_wake_max"] = r.slept_wakeup_latency_us.max;
+  c["slept_steps"] = static_cast<double>(r.slept_wakeup_latency_us.count);
   c["jitter_p50"] = r.period_jitter_us.p50;
   c["jitter_p99"] = r.period_jitter_us.p99;
   c["jitter_p999"] = r.period_jitter_us.p999;

@@ -84,6 +84,7 @@ nlohmann::json RealtimeReport::ToJson() const {
           {"compute_us", StatJson(compute_us)},
           {"wakeup_latency_us", StatJson(wakeup_latency_us)},
           {"period_jitter_us", StatJson(period_jitter_us)},
+          {"slept_wakeup_latency_us", StatJson(slept_wakeup_latency_us)},
           {"overruns", overruns},
           {"max_consecutive_overruns", max_consecutive_overruns},
           {"catch_up_steps", catch_up_steps},
@@ -189,6 +190,7 @@ void RealtimeExecutive::StepThread(const std::function<bool()>& step, std::uint6
     }
     const std::int64_t due = deadline(k);
     std::int64_t wake = clock_->NowNs();
+    slept_[k] = wake < due;
     if (wake < due) {
       clock_->SleepUntilNs(due);
       wake = clock_->NowNs();
@@ -241,6 +243,7 @@ RealtimeReport RealtimeExecutive::Run(const std::function<bool()>& step, std::ui
   wakeup_.assign(max_steps, 0.0f);
   compute_.assign(max_steps, 0.0f);
   jitter_.assign(max_steps, 0.0f);
+  slept_.assign(max_steps, 0);
   steps_ = 0;
   stop_.store(false);
   live_steps_ = 0;
@@ -335,6 +338,12 @@ RealtimeReport RealtimeExecutive::Run(const std::function<bool()>& step, std::ui
   report.compute_us = Summarize(compute_us());
   report.period_jitter_us =
       Summarize(steps_ > 1 ? period_jitter_us().subspan(1) : std::span<const float>{});
+  {
+    std::vector<float> slept;
+    for (std::uint64_t k = 0; k < steps_; ++k)
+      if (slept_[k]) slept.push_back(wakeup_[k]);
+    report.slept_wakeup_latency_us = Summarize(slept);
+  }
   report.overruns = setup.overruns;
   report.max_consecutive_overruns = setup.max_consecutive;
   report.catch_up_steps = setup.catch_ups;

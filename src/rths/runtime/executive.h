@@ -14,6 +14,9 @@
 //                                                          out of the statistics)
 //   overrun          end(k) > D(k+1)                     (step k did not finish before step k+1
 //                                                          was due)
+// The latency statistics are given twice: over every step (wakeup_latency_us, which includes
+// the lag of catch-up steps) and over the steps that slept (slept_wakeup_latency_us: the
+// operating system's wake-up latency alone, what cyclictest measures).
 // Overrun policy: catch up. Every tick is stepped (a hybrid test must never skip a step of its
 // integrator); a step whose deadline has already passed starts at once without sleeping (its
 // latency then includes the lag), and the schedule stays D(k), so the loop returns to the
@@ -90,6 +93,7 @@ struct RealtimeReport {
   double rate_hz = 0;
   std::uint64_t steps = 0;  // step() calls
   StatSummary compute_us, wakeup_latency_us, period_jitter_us;
+  StatSummary slept_wakeup_latency_us;  // steps that slept only (catch-up steps left out)
   std::uint64_t overruns = 0, max_consecutive_overruns = 0;
   std::uint64_t catch_up_steps = 0;  // steps started without sleeping (deadline already passed)
   bool sched_fifo = false, memory_locked = false, pinned = false;
@@ -101,7 +105,8 @@ struct RealtimeReport {
   bool reached_max_steps = false;   // the arrays were full: max_steps steps were run
 
   // {"rate_hz", "steps", "compute_us": {"count","mean","p50","p99","p999","max"},
-  //  "wakeup_latency_us": {...}, "period_jitter_us": {...}, "overruns",
+  //  "wakeup_latency_us": {...}, "period_jitter_us": {...}, "slept_wakeup_latency_us": {...},
+  //  "overruns",
   //  "max_consecutive_overruns", "catch_up_steps", "sched_fifo", "memory_locked", "pinned",
   //  "warnings", "aborted_on_overruns", "stopped_by_request", "reached_max_steps"}
   nlohmann::json ToJson() const;
@@ -146,6 +151,7 @@ class RealtimeExecutive {
   StepClock* clock_;
   std::unique_ptr<StepClock> own_clock_;
   std::vector<float> wakeup_, compute_, jitter_;
+  std::vector<std::uint8_t> slept_;  // 1 when step k slept before it ran
   std::uint64_t steps_ = 0;
   std::atomic<bool> stop_{false};
   // Written by the step thread, read by Run's thread while it waits.

@@ -170,6 +170,8 @@ TEST(RealtimeExecutive, OverrunsAreCountedAndTheLoopCatchesUpEveryTick) {
   EXPECT_DOUBLE_EQ(report.wakeup_latency_us.mean, 105.0);
   EXPECT_EQ(report.wakeup_latency_us.p50, 0.0);
   EXPECT_EQ(report.wakeup_latency_us.p99, 1500.0);
+  EXPECT_EQ(report.slept_wakeup_latency_us.count, 18u);  // the two catch-up steps left out
+  EXPECT_EQ(report.slept_wakeup_latency_us.max, 0.0);
   EXPECT_EQ(report.period_jitter_us.count, 19u);
   EXPECT_DOUBLE_EQ(report.period_jitter_us.mean, 3000.0 / 19.0);
   EXPECT_EQ(report.period_jitter_us.max, 1500.0);
