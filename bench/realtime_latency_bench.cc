@@ -140,31 +140,6 @@ void BM_RingPushPop(benchmark::State& state) {
 }
 BENCHMARK(BM_RingPushPop);
 
-// TryPush of one 32-channel row flat out while another thread drains the ring: the producer's
-// cost under contention (most pushes find the ring full: overflow_fraction says how many).
-void BM_RingPush(benchmark::State& state) {
-  constexpr std::size_t kChannels = 32;
-  SpscRing ring(1 << 14, kChannels);
-  std::atomic<bool> stop{false};
-  std::thread consumer([&] {
-    std::vector<double> out(4096 * kChannels);
-    while (!stop.load(std::memory_order_relaxed))
-      if (ring.PopChunk(out, 4096).rows == 0) std::this_thread::yield();
-  });
-  std::array<double, kChannels> row{};
-  std::uint64_t k = 0;
-  for (auto _ : state) {
-    row[0] = static_cast<double>(k++);
-    benchmark::DoNotOptimize(ring.TryPush(row));
-  }
-  stop = true;
-  consumer.join();
-  state.SetItemsProcessed(state.iterations());
-  state.counters["overflow_fraction"] =
-      static_cast<double>(ring.overflows()) / static_cast<double>(state.iterations());
-}
-BENCHMARK(BM_RingPush);
-
 // Journal writer throughput: rows of `channels` doubles pushed as fast as the writer takes them
 // (the producer waits for room, so nothing is dropped), to a file in the temp directory.
 void BM_JournalThroughput(benchmark::State& state) {
