@@ -294,6 +294,16 @@ TEST(Journal, BadPathAndBadOptionsAreClearErrors) {
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent_dir/x/signals.journal"), std::string::npos);
   }
+  // A device that refuses every write: the header write fails at construction.
+  if (fs::exists("/dev/full")) {
+    try {
+      JournalWriter w("/dev/full", Layout(), {"t", 1.0, {}});
+      FAIL() << "no error writing to /dev/full";
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find("/dev/full: cannot write the journal"), std::string::npos)
+          << e.what();
+    }
+  }
   auto path = (TempDir("options") / "signals.journal").string();
   JournalOptions o;
   o.flush_interval_s = 2;
