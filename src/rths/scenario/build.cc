@@ -123,6 +123,9 @@ excitation::GroundMotion ReadExcitation(const Scenario& s, TableReader ex, TestI
 
 // --- damper ------------------------------------------------------------------------------------
 
+// The BMM's documented parameter set (damper.parameters of a model = "bmm" damper).
+constexpr const char* kBmmDocumented = "seed003_documented";
+
 // Every documented [damper] key (docs/scenarios.md), whichever model reads it.
 constexpr const char* kDamperKeys[] = {"model", "parameters", "substeps", "c_N_s_per_m", "k_N_per_m",
                                        "c1_N_s_per_m", "c2_N_s_per_m", "critical_velocity_m_s",
@@ -166,7 +169,22 @@ std::unique_ptr<dampers::Damper> BuildDamper(const Scenario& s, TableReader d, s
     out = std::make_unique<dampers::HyperbolicTangentDamper>(p);
   } else if (*model_name == "bmm") {
     // Seed 003 bi-plastic Bingham–Maxwell model (dampers/bmm_damper.h), command = coil current (A).
+    // damper.parameters: "seed003_documented" (default: Table 1 + the identified averages) or a
+    // BMM parameter file (relative to the scenario), e.g. the Fig. 9-calibrated set
+    // "../data/dampers/bmm_seed003_fig9.toml".
     dampers::BmmParams bp = dampers::Seed003BmmParams();
+    const auto file = d.OptionalString("parameters");
+    if (file && *file != kBmmDocumented) {
+      const std::string path = ResolveRelative(s, *file);
+      if (!fs::exists(path)) {
+        throw ConfigError::At(s.path, "damper.parameters", fmt::format("\"{}\"", *file),
+                              fmt::format("BMM parameter file not found (looked for {})", path),
+                              fmt::format("\"{}\" or a BMM parameter file such as "
+                                          "\"../data/dampers/bmm_seed003_fig9.toml\" (relative to the scenario)",
+                                          kBmmDocumented));
+      }
+      bp = ReadBmmParams(path);
+    }
     bp.temperature_C = d.Number("temperature_C", bp.temperature_C, -60.0, 200.0);
     bp.field_time_constant = d.Number("field_time_constant_s", bp.field_time_constant, 0.0, 10.0);
     bp.Validate(s.path, "damper");

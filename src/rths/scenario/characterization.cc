@@ -218,7 +218,12 @@ RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
     j["damper"] = {{"model", model}, {"current_A", command},
                    {"steady_force_N", n ? sum / n : 0.0}, {"steady_samples", n},
                    {"steady_force_up_N", nu ? up / nu : 0.0}, {"steady_force_down_N", nd ? down / nd : 0.0}};
-    if (bmm) j["damper"]["temperature_C"] = bmm->temperature_C();
+    if (bmm) {
+      j["damper"]["temperature_C"] = bmm->temperature_C();
+      const auto set = s.root["damper"]["parameters"].value<std::string>();
+      j["damper"]["parameters"] = set.value_or("seed003_documented");
+      j["damper"]["tau1_Pa"] = bmm->FluidAt(command).tau1;
+    }
   }
   j["timing"] = {{"wall_s", wall}};
   res.exit_code = reason == "completed" ? 0 : 3;

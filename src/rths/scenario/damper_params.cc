@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <fstream>
 
 #include "rths/core/error.h"
@@ -21,7 +22,125 @@ constexpr PolyField kPolys[] = {
     {"m", &dampers::MrTanhParams::m},   {"f0", &dampers::MrTanhParams::f0},
     {"v0", &dampers::MrTanhParams::v0}};
 
+struct BmmField {
+  const char* key;
+  double dampers::BmmParams::*member;
+};
+
+// Every numeric BmmParams field a parameter file may set (SI), in Table 1 / Table 2–3 order.
+constexpr BmmField kBmmFields[] = {
+    {"annulus_length", &dampers::BmmParams::annulus_length},
+    {"effective_length", &dampers::BmmParams::effective_length},
+    {"gap", &dampers::BmmParams::gap},
+    {"piston_area", &dampers::BmmParams::piston_area},
+    {"rod_area", &dampers::BmmParams::rod_area},
+    {"gap_area", &dampers::BmmParams::gap_area},
+    {"bulk_modulus", &dampers::BmmParams::bulk_modulus},
+    {"adiabatic_index", &dampers::BmmParams::adiabatic_index},
+    {"equivalent_mass", &dampers::BmmParams::equivalent_mass},
+    {"density", &dampers::BmmParams::density},
+    {"chamber1_volume", &dampers::BmmParams::chamber1_volume},
+    {"chamber2_volume", &dampers::BmmParams::chamber2_volume},
+    {"gas_volume", &dampers::BmmParams::gas_volume},
+    {"gas_pressure", &dampers::BmmParams::gas_pressure},
+    {"tanh_gain", &dampers::BmmParams::tanh_gain},
+    {"friction_gain", &dampers::BmmParams::friction_gain},
+    {"friction_force", &dampers::BmmParams::friction_force},
+    {"correction_force", &dampers::BmmParams::correction_force},
+    {"maxwell_stiffness", &dampers::BmmParams::maxwell_stiffness},
+    {"delta", &dampers::BmmParams::delta},
+    {"alpha", &dampers::BmmParams::alpha},
+    {"viscosity", &dampers::BmmParams::viscosity},
+    {"i_max", &dampers::BmmParams::i_max},
+    {"reference_temperature_C", &dampers::BmmParams::reference_temperature_C},
+    {"viscosity_activation_K", &dampers::BmmParams::viscosity_activation_K},
+    {"yield_stress_temp_coeff", &dampers::BmmParams::yield_stress_temp_coeff},
+    {"newton_tolerance", &dampers::BmmParams::newton_tolerance},
+};
+
+// Types are checked by the reader; ranges and cross-field conditions by BmmParams::Validate
+// with the prefix "parameters", so the message names the key as written in the file.
+constexpr double kAny = 1e300;
+
+toml::table ParseToml(const std::string& path) {
+  try {
+    return toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    throw ConfigError(fmt::format("{}:{}:{}: TOML syntax error: {}", path, b.line, b.column, e.description()));
+  }
+}
+
 }  // namespace
+
+dampers::BmmParams ReadBmmParams(const std::string& path, std::optional<BmmCalibrationRecord>* calibration) {
+  if (!std::filesystem::exists(path)) throw ConfigError(fmt::format("{}: BMM parameter file not found", path));
+  toml::table root = ParseToml(path);
+  TableReader r(&root, path, "");
+  r.String("model", "bmm", {"bmm"});
+  r.String("description", "");
+  dampers::BmmParams p = dampers::Seed003BmmParams();
+  auto t = r.Sub("parameters");
+  if (!t.present()) r.Fail("parameters", "is required: a table of BMM parameters (SI; dampers/bmm_damper.h)");
+  for (const auto& f : kBmmFields) p.*(f.member) = t.Number(f.key, p.*(f.member), -kAny, kAny);
+  if (t.Has("yield_stress_cubic")) {
+    auto a = t.NumberArray("yield_stress_cubic", 4);
+    for (std::size_t i = 0; i < 4; ++i) p.yield_stress_cubic[i] = a[i];
+  }
+  p.substeps = static_cast<int>(t.Integer("substeps", p.substeps, -1000000, 1000000));
+  p.newton_max_iterations = static_cast<int>(t.Integer("newton_max_iterations", p.newton_max_iterations, -1000000, 1000000));
+  t.CheckUnknown();
+  auto c = r.Sub("calibration");
+  if (c.present()) {
+    BmmCalibrationRecord rec;
+    rec.method = c.String("method", "");
+    rec.yield_stress_scale = c.RequiredNumber("yield_stress_scale", 1e-6, 1e6);
+    rec.target_steady_force_N = c.Number("target_steady_force_N", 0.0, 0.0, 1e9);
+    rec.steady_force_N = c.Number("steady_force_N", 0.0, 0.0, 1e9);
+    rec.steady_force_up_N = c.Number("steady_force_up_N", 0.0, -1e9, 1e9);
+    rec.steady_force_down_N = c.Number("steady_force_down_N", 0.0, -1e9, 1e9);
+    rec.current_A = c.Number("current_A", 0.0, 0.0, 100.0);
+    rec.velocity_m_s = c.Number("velocity_m_s", 0.0, 0.0, 100.0);
+    rec.amplitude_m = c.Number("amplitude_m", 0.0, 0.0, 10.0);
+    rec.temperature_C = c.Number("temperature_C", 45.0, -60.0, 200.0);
+    rec.evaluations = static_cast<int>(c.Integer("evaluations", 0, 0, 1000000));
+    c.CheckUnknown();
+    if (calibration) *calibration = rec;
+  } else if (calibration) {
+    calibration->reset();
+  }
+  r.CheckUnknown();
+  p.Validate(path, "parameters");
+  return p;
+}
+
+void WriteBmmParams(const std::string& path, const dampers::BmmParams& p, const std::string& description,
+                    const std::optional<BmmCalibrationRecord>& calibration) {
+  p.Validate(path, "parameters");
+  std::ofstream out(path);
+  if (!out) throw ConfigError(fmt::format("{}: cannot write the parameter file", path));
+  out << "# Bi-plastic Bingham-Maxwell MR damper parameters (rths dampers/bmm_damper.h, seed 003), SI.\n";
+  out << "# Read by damper.parameters = \"<this file>\" of a model = \"bmm\" damper (docs/scenarios.md).\n";
+  out << "model = \"bmm\"\n";
+  out << "description = " << toml::value<std::string>(description) << "\n\n[parameters]\n";
+  for (const auto& f : kBmmFields) out << fmt::format("{} = {:.17g}\n", f.key, p.*(f.member));
+  const auto& a = p.yield_stress_cubic;
+  out << fmt::format("yield_stress_cubic = [{:.17g}, {:.17g}, {:.17g}, {:.17g}]  # Pa: a0 + a1 I + a2 I^2 + a3 I^3\n",
+                     a[0], a[1], a[2], a[3]);
+  out << fmt::format("substeps = {}\nnewton_max_iterations = {}\n", p.substeps, p.newton_max_iterations);
+  if (calibration) {
+    const auto& c = *calibration;
+    out << "\n[calibration]  # provenance only: not read into the damper\n";
+    out << "method = " << toml::value<std::string>(c.method) << "\n";
+    out << fmt::format(
+        "yield_stress_scale = {:.17g}\ntarget_steady_force_N = {:.17g}\nsteady_force_N = {:.17g}\n"
+        "steady_force_up_N = {:.17g}\nsteady_force_down_N = {:.17g}\ncurrent_A = {:.17g}\nvelocity_m_s = {:.17g}\n"
+        "amplitude_m = {:.17g}\ntemperature_C = {:.17g}\nevaluations = {}\n",
+        c.yield_stress_scale, c.target_steady_force_N, c.steady_force_N, c.steady_force_up_N, c.steady_force_down_N,
+        c.current_A, c.velocity_m_s, c.amplitude_m, c.temperature_C, c.evaluations);
+  }
+  if (!out) throw ConfigError(fmt::format("{}: error writing the parameter file", path));
+}
 
 dampers::MrTanhParams ReadMrTanhParams(const std::string& path) {
   toml::table root;
