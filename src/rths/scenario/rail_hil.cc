@@ -103,6 +103,8 @@ RailHilSetup ReadRailHil(const Scenario& scen) {
                                         model.value_or("?")));
     }
     BuildDamper(s, TableReader(t, s.path, "damper"), &c.specimen_model, &c.specimen_substeps);
+    c.specimen_parameters =
+        (*t)["parameters"].value<std::string>().value_or(c.specimen_model == "bmm" ? "seed003_documented" : "");
     r.Accept("damper");
   }
 
@@ -228,7 +230,8 @@ RunResult RunRailHil(const Scenario& s, const RunOptions& o) {
   j["inverse"] = c.inverse;
   j["inverse_model_file"] = c.inverse_file;
   j["temperature_C"] = c.temperature_C;
-  j["test"] = {{"specimen", c.specimen_model}, {"specimen_substeps", c.specimen_substeps},
+  j["test"] = {{"specimen", c.specimen_model}, {"specimen_parameters", c.specimen_parameters},
+               {"specimen_substeps", c.specimen_substeps},
                {"servo", c.servo_model}, {"servo_tau_ms", c.servo_tau_s * 1e3}, {"servo_delay_ms", c.servo_delay_s * 1e3},
                {"force_scale", c.vehicle.force_scale}, {"speed_km_h", c.vehicle.speed * 3.6},
                {"c_sky_N_s_per_m", c.skyhook.c_sky}};

@@ -36,6 +36,7 @@ struct RailHilSetup {
   std::string inverse_file;     // resolved path of the chosen model file
   double temperature_C = 45.0;  // specimen (BMM) fluid temperature
   std::string specimen_model;
+  std::string specimen_parameters;  // damper.parameters (bmm: "seed003_documented" or a file)
   int specimen_substeps = 1;
   // track
   std::string track_input = "sweep";  // "sweep" | "fra"

@@ -1,5 +1,6 @@
 // BMM parameter files (scenario/damper_params.h) and the Fig. 9-calibrated set
 // data/dampers/bmm_seed003_fig9.toml (identification/bmm_calibration.h).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -113,6 +114,39 @@ TEST(BmmParams, CalibratedDamperIsMonotoneInCurrentAt1Hz10mm) {
     EXPECT_EQ(d.newton_failures(), 0);
     last_peak = peak;
     last_mean = mean;
+  }
+}
+
+// Exact steady force at constant piston velocity v (Eq. (9)–(13) with Q̇ = v̇ = 0): no time stepping.
+double ExactSteadyForce(const dampers::BmmParams& p, double current, double v) {
+  dampers::BmmDamper d(p);
+  const dampers::BmmFluid f = d.FluidAt(current);
+  const double aa = p.piston_area - p.rod_area, q = aa * v, w = p.gap_area / p.gap;
+  const double n = 6.0 * f.mu1 * std::abs(q) / (w * p.gap * p.gap);
+  const double dp = 2.0 * dampers::BiplasticWallStress(f, n) * p.effective_length / p.gap;
+  return aa * dp * std::tanh(p.tanh_gain * q) + p.friction_force * std::tanh(p.friction_gain * v) + p.correction_force;
+}
+
+// Issue 4 item 3 with the calibrated set (yield-dominated): colder is stronger, and the scenario's
+// steady force at 45, 31, 20 °C follows the exact steady solution of the temperature laws
+// (Arrhenius μ1, linear τ1; representative coefficients, not tuned).
+TEST(BmmParams, CalibratedDamperIsStrongerWhenColdAsTheTemperatureLawsGive) {
+  const dampers::BmmParams p = ReadBmmParams(kFig9);
+  double f45 = 0, last = 0;
+  for (double t : {45.0, 31.0, 20.0}) {
+    auto r = RunCharacterization(LoadScenario(kChar, {"damper.parameters=\"../data/dampers/bmm_seed003_fig9.toml\"",
+                                                      "velocity_m_s=0.05", fmt::format("temperature_C={}", t)}),
+                                 RunOptions{});
+    const double f = r.summary["damper"]["steady_force_N"].get<double>();
+    dampers::BmmParams pt = p;
+    pt.temperature_C = t;
+    const double exact = 0.5 * (ExactSteadyForce(pt, 0.4, 0.05) - ExactSteadyForce(pt, 0.4, -0.05));
+    if (t == 45.0) f45 = f;
+    std::printf("calibrated, 0.4 A, 0.05 m/s, %.0f C: %.1f N (exact %.1f N), ratio to 45 C %.3f\n", t, f, exact,
+                f / f45);
+    EXPECT_NEAR(f, exact, 5e-3 * exact);
+    EXPECT_GT(f, last);
+    last = f;
   }
 }
 
