@@ -17,4 +17,9 @@ if(RTHS_BUILD_TESTS)
     COMMAND train_tf_bpnn --specimen ${PROJECT_SOURCE_DIR}/data/inverse/specimen_seed003_tanh.toml
             --out-dir ${PROJECT_BINARY_DIR}/inverse_small --epochs 2 --rows 200 --table-speeds 0.01,0.05
             --table-currents 0,0.5,1)
+  # The same on the Fig. 9-calibrated BMM with the 10 mm minimum characterization stroke.
+  add_test(NAME train_tf_bpnn_bmm_fig9_small_budget
+    COMMAND train_tf_bpnn --specimen ${PROJECT_SOURCE_DIR}/data/inverse/specimen_bmm_fig9_45C.toml
+            --out-dir ${PROJECT_BINARY_DIR}/inverse_small_fig9 --epochs 2 --rows 200 --table-speeds 0.005,0.05
+            --table-currents 0,0.5,1 --table-min-amplitude 0.01)
 endif()

@@ -106,6 +106,15 @@ void ForceTableSpec::Validate(std::string_view file, std::string_view prefix) co
   if (substeps < 1 || substeps > 1024) {
     throw ConfigError::At(file, Key(prefix, "substeps"), fmt::format("{}", substeps), "must be in [1, 1024]");
   }
+  if (!(min_amplitude_m >= 0 && min_amplitude_m <= 1.0)) {
+    throw ConfigError::At(file, Key(prefix, "min_amplitude_m"), fmt::format("{}", min_amplitude_m),
+                          "must be in [0, 1] m");
+  }
+}
+
+double ForceTableSpec::FrequencyFor(double speed) const {
+  if (min_amplitude_m <= 0) return frequency_hz;
+  return std::min(frequency_hz, speed / (4.0 * min_amplitude_m));
 }
 
 ForceTable CharacterizeForceTable(dampers::Damper& damper, const ForceTableSpec& spec) {
@@ -119,10 +128,9 @@ ForceTable CharacterizeForceTable(dampers::Damper& damper, const ForceTableSpec&
     t.velocity[ns + j] = spec.speeds[j];
   }
   t.force.resize(static_cast<Eigen::Index>(2 * ns), static_cast<Eigen::Index>(nc));
-  const double f = spec.frequency_hz, period = 1.0 / f;
-  const long steps = std::lround(spec.cycles * period / spec.dt);
   for (std::size_t j = 0; j < ns; ++j) {
-    const double speed = spec.speeds[j], amp = speed / (4 * f);
+    const double speed = spec.speeds[j], f = spec.FrequencyFor(speed), period = 1.0 / f, amp = speed / (4 * f);
+    const long steps = std::lround(spec.cycles * period / spec.dt);
     // Triangle starting at x = 0 moving up: x(t) = amp * tri(t), velocity ±speed.
     auto motion = [&](double time) {
       double ph = std::fmod(time * f, 1.0);  // phase in [0, 1)

@@ -62,15 +62,22 @@ struct ForceTable {
 // phase of the last `cycles - 1` cycles (the first cycle and the first half of each phase, where
 // the force is still crossing the hysteresis, are left out). The grid is -speeds (reversed) then
 // +speeds. The seed builds its table from the Section 2 characterization data in the same way.
+// With min_amplitude_m > 0 a speed whose amplitude |v|/(4 f) would be smaller runs at the lower
+// frequency |v|/(4 min_amplitude_m) instead: a strong damper at a small stroke stays pre-yield
+// (the Maxwell spring takes the stroke) and its "steady" force would then depend on the stroke,
+// not on the velocity (seed 003 characterizes at 10 mm).
 struct ForceTableSpec {
   std::vector<double> speeds = {0.002, 0.005, 0.01, 0.02, 0.04, 0.06, 0.09, 0.12};  // m/s
   std::vector<double> currents = {0.0, 0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0};  // A
   double frequency_hz = 1.0;
+  double min_amplitude_m = 0.0;  // 0: every speed at frequency_hz
   int cycles = 3;
   double dt = 1e-3;  // s
   int substeps = 1;  // damper Advance calls per dt
 
   void Validate(std::string_view file = {}, std::string_view prefix = {}) const;
+  // The triangular-motion frequency used at one speed (Hz).
+  double FrequencyFor(double speed) const;
 };
 
 // Runs the characterization on `damper` (Reset before every run). Validates the result.

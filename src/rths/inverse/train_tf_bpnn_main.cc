@@ -6,6 +6,7 @@
 //       [--set damper.temperature_C=45] [--epochs 200] [--rows 2000] [--seed 1]
 //       [--primary-hidden 60] [--secondary-hidden 120] [--tf-name tf_bpnn.json]
 //       [--lookup-name lookup_table.json] [--table-speeds ...] [--table-currents ...]
+//       [--table-min-amplitude 0]
 //
 // The specimen file has `rate_hz` (the loop rate the models are used at), `description` and a
 // [damper] table read exactly as a scenario's (every model of docs/scenarios.md). Deterministic
@@ -49,6 +50,9 @@ int main(int argc, char** argv) {
   app.add_option("--h-delay", ds.delay_s, "Delay of H(s) in s (seed: 0.005)")->check(CLI::Range(0.0, 10.0));
   app.add_option("--table-speeds", ts.speeds, "Look-up table velocity magnitudes (m/s)")->delimiter(',');
   app.add_option("--table-currents", ts.currents, "Look-up table currents (A)")->delimiter(',');
+  app.add_option("--table-min-amplitude", ts.min_amplitude_m,
+                 "Smallest look-up characterization amplitude (m); slower speeds run at a lower frequency (0: all at 1 Hz)")
+      ->check(CLI::Range(0.0, 1.0));
   CLI11_PARSE(app, argc, argv);
   try {
     namespace sc = rths::scenario;
@@ -76,8 +80,12 @@ int main(int argc, char** argv) {
     rths::inverse::SaveLookupTable(
         lookup_path, table,
         fmt::format("Built by train_tf_bpnn from {}{} (damper \"{}\", {}): steady force of {:g} Hz triangular "
-                    "runs at {} speeds x {} currents",
-                    specimen, overrides, model, description, ts.frequency_hz, ts.speeds.size(), ts.currents.size()));
+                    "runs at {} speeds x {} currents{}",
+                    specimen, overrides, model, description, ts.frequency_hz, ts.speeds.size(), ts.currents.size(),
+                    ts.min_amplitude_m > 0
+                        ? fmt::format(" (amplitude at least {:g} mm: lower frequency at the slow speeds)",
+                                      1e3 * ts.min_amplitude_m)
+                        : ""));
     std::cout << "written: " << lookup_path << "\n";
 
     // TF-BPNN.

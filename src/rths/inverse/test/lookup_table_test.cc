@@ -7,6 +7,8 @@
 #include "rths/core/error.h"
 #include "rths/core/testing/limit_malloc.h"
 #include "rths/dampers/hyperbolic_tangent.h"
+#include "rths/dampers/bmm_damper.h"
+#include "rths/scenario/damper_params.h"
 #include "rths/core/random.h"
 
 namespace rths::inverse {
@@ -118,6 +120,33 @@ TEST(LookupTable, CharacterizationMatchesTheSteadyForceOfTheTanhModel) {
           << v << " m/s " << t.current[k] << " A";
     }
   }
+}
+
+}  // namespace
+}  // namespace rths::inverse
+
+namespace rths::inverse {
+namespace {
+
+// The Fig. 9-calibrated BMM (data/dampers/bmm_seed003_fig9.toml) at 5 mm/s: at 1 Hz the stroke
+// (1.25 mm) is taken by the Maxwell spring before the gap yields at high current, so the "steady"
+// force depends on the stroke and the table is not monotone in current; at a 10 mm stroke
+// (min_amplitude_m) the gap yields and the force is the steady yield force, rising with current.
+TEST(LookupTable, MinimumAmplitudeKeepsAStrongDamperYielding) {
+  const auto p = scenario::ReadBmmParams(std::string(RTHS_SOURCE_DIR) + "/data/dampers/bmm_seed003_fig9.toml");
+  dampers::BmmDamper d(p);
+  ForceTableSpec spec;
+  spec.speeds = {0.005, 0.05};
+  spec.currents = {0.0, 0.5, 0.8, 1.0};
+  EXPECT_THROW(CharacterizeForceTable(d, spec), ConfigError);
+  spec.min_amplitude_m = 0.01;
+  EXPECT_DOUBLE_EQ(spec.FrequencyFor(0.005), 0.125);
+  EXPECT_DOUBLE_EQ(spec.FrequencyFor(0.12), 1.0);
+  const ForceTable t = CharacterizeForceTable(d, spec);
+  // Positive-velocity row: F_f tanh(c v) + F_c + yield force, rising with current.
+  for (Eigen::Index k = 1; k < 4; ++k) EXPECT_GT(t.force(2, k), t.force(2, k - 1) + 50.0) << k;  // row 2: +0.005 m/s
+  spec.min_amplitude_m = -1;
+  EXPECT_THROW(spec.Validate(), ConfigError);
 }
 
 }  // namespace
