@@ -43,6 +43,18 @@ other channels ``z_dot``, ``x_true``, ``v``, ``command``, ``F_num``, ``F_meas``,
   γ = 1 (stable region) against the last 2 s before the trip (unstable region); for a completed
   run, the γ = 0 and γ = 1 windows (Fig. 14).
 
+Rail HIL runs (summary ``kind = "rail_hil"``, or the channels ``f_desired``, ``f_measured``,
+``v_c_hat``; seed 003 Sec. 4; other channels ``y_r``, ``y_c``, ``y_f``, ``v_c``, ``a_c``, ``a_m``,
+``d_target``, ``d``, ``d_dot``, ``f_specimen``, ``i_cmd``, ``i_coil``):
+
+* ``rail_hil_force.png``: desired against measured damper force (damper side, before the x6) over
+  the run and in the last 2 s, and measured against desired with the 45-degree line; κ of seed 003
+  Eq. (21) and the RMSE over the summary's window (seed 003 Fig. 15(a));
+* ``rail_hil_current.png``: the inverse model's current command against the coil current;
+* ``rail_hil_carbody.png``: carbody velocity estimated from the integrated accelerometer against
+  the true (model) velocity [mm/s], and the carbody acceleration, true and measured [m/s^2]
+  (seed 003 Fig. 15(b)).
+
 Errors in the input (missing or foreign signals.h5, unreadable summary.json) print one line
 naming the file on stderr and exit with status 2.
 """
@@ -178,6 +190,8 @@ def _drifts(run: Run) -> tuple[list[np.ndarray], list[str], str]:
 
 def figure_time_histories(run: Run):
     """Ground acceleration, drifts, absolute accelerations, damper forces, currents; or None."""
+    if is_rail_hil(run):
+        return None  # its currents are in rail_hil_current.png
     panels = []
     if run.has("ag"):
         panels.append(("ag",))
@@ -552,6 +566,139 @@ def figure_rtds_spectra(run: Run):
     return fig
 
 
+# --- rail HIL runs (kind = "rail_hil", seed 003 Sec. 4) ----------------------------------------
+
+RAIL_HIL_CHANNELS = ("f_desired", "f_measured", "v_c_hat")
+
+
+def is_rail_hil(run: Run) -> bool:
+    """A rail_hil run: by the summary's kind, else by its channels."""
+    kind = run.summary.get("kind") if run.summary else None
+    if kind is not None:
+        return kind == "rail_hil"
+    return run.has(*RAIL_HIL_CHANNELS)
+
+
+def tracking_kappa(f_measured: np.ndarray, f_desired: np.ndarray) -> float:
+    """Seed 003 Eq. (21): κ = 1 − Σ(F_m − F_d)² / Σ(F_m − mean F_m)²."""
+    fm = np.asarray(f_measured, dtype=float)
+    fd = np.asarray(f_desired, dtype=float)
+    den = np.sum((fm - fm.mean()) ** 2)
+    return float(1.0 - np.sum((fm - fd) ** 2) / den) if den > 0 else float("nan")
+
+
+def rail_hil_window(run: Run) -> np.ndarray:
+    """Samples of the tracking window: from the summary's tracking.window_start_s (the settle
+    time), else the whole run."""
+    start = 0.0
+    if run.summary:
+        start = float(run.summary.get("tracking", {}).get("window_start_s", 0.0) or 0.0)
+    return run.t >= start - 1e-9
+
+
+def _last_seconds(run: Run, length_s: float) -> np.ndarray:
+    return run.t >= run.t[-1] - length_s
+
+
+def figure_rail_hil_force(run: Run):
+    if not (is_rail_hil(run) and run.has("f_desired", "f_measured")):
+        return None
+    fd, fm = run.signals["f_desired"], run.signals["f_measured"]
+    win = rail_hil_window(run)
+    kappa = tracking_kappa(fm[win], fd[win])
+    rmse = float(np.sqrt(np.mean((fm[win] - fd[win]) ** 2)))
+    fig = plt.figure(figsize=(12, 7))
+    gs = fig.add_gridspec(2, 3)
+    ax = fig.add_subplot(gs[0, :])
+    ax.plot(run.t, fd, color="0.55", lw=0.8, label="desired F_d (skyhook)")
+    ax.plot(run.t, fm, color="C3", lw=0.6, label="measured F_m (load cell)")
+    if win.any() and run.t[win][0] > run.t[0]:
+        ax.axvline(run.t[win][0], color="0.3", lw=0.6, ls=":")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("damper force [N]")
+    ax.grid(True, lw=0.3)
+    ax.legend(loc="upper left", fontsize=7)
+    inv = run.summary.get("inverse", "?") if run.summary else "?"
+    temp = run.summary.get("temperature_C") if run.summary else None
+    head = f"inverse {inv}" + (f", {temp:g} °C" if isinstance(temp, (int, float)) else "")
+    ax.set_title(f"{head}: κ = {kappa:.3f}, RMSE = {rmse:.1f} N (Eq. 21, from {run.t[win][0]:.1f} s)",
+                 fontsize=9)
+    z = _last_seconds(run, 2.0)
+    a = fig.add_subplot(gs[1, :2])
+    a.plot(run.t[z], fd[z], color="0.55", lw=1.2, label="F_d")
+    a.plot(run.t[z], fm[z], color="C3", lw=0.9, label="F_m")
+    if run.has("f_specimen"):
+        a.plot(run.t[z], run.signals["f_specimen"][z], color="C0", lw=0.6, ls="--", label="specimen (true)")
+    a.set_xlabel("time [s]")
+    a.set_ylabel("damper force [N]")
+    a.set_title("last 2 s", fontsize=9)
+    a.grid(True, lw=0.3)
+    a.legend(fontsize=7, loc="upper right")
+    b = fig.add_subplot(gs[1, 2])
+    b.plot(fd[win], fm[win], ".", ms=1.0, color="C3", alpha=0.4)
+    lim = max(np.max(np.abs(fd[win])), np.max(np.abs(fm[win])), 1e-9) * 1.05
+    b.plot([-lim, lim], [-lim, lim], color="k", lw=0.8, label="F_m = F_d")
+    b.set_xlim(-lim, lim)
+    b.set_ylim(-lim, lim)
+    b.set_aspect("equal")
+    b.set_xlabel("desired F_d [N]")
+    b.set_ylabel("measured F_m [N]")
+    b.grid(True, lw=0.3)
+    b.legend(fontsize=7, loc="upper left")
+    fig.suptitle(_title(run, "rail HIL: desired vs measured damper force (seed 003 Fig. 15(a))"), fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def figure_rail_hil_current(run: Run):
+    if not (is_rail_hil(run) and run.has("i_cmd", "i_coil")):
+        return None
+    fig, axes = plt.subplots(2, 1, figsize=(11, 6))
+    z = _last_seconds(run, 2.0)
+    for ax, m, title in ((axes[0], np.ones_like(run.t, dtype=bool), "whole run"), (axes[1], z, "last 2 s")):
+        ax.plot(run.t[m], run.signals["i_cmd"][m], color="0.5", lw=0.9, label="command (inverse model) i_cmd")
+        ax.plot(run.t[m], run.signals["i_coil"][m], color="C1", lw=0.7, label="coil current (fuzzy PI loop) i_coil")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("current [A]")
+        ax.set_title(title, fontsize=9)
+        ax.grid(True, lw=0.3)
+        ax.legend(fontsize=7, loc="upper right")
+    fig.suptitle(_title(run, "rail HIL: current command vs coil current"), fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
+def figure_rail_hil_carbody(run: Run):
+    if not (is_rail_hil(run) and run.present(["v_c", "v_c_hat", "a_c", "a_m"])):
+        return None
+    fig, axes = plt.subplots(2, 1, sharex=True, figsize=(11, 6.5))
+    ax = axes[0]
+    if run.has("v_c"):
+        ax.plot(run.t, run.signals["v_c"] * MM, color="k", lw=0.9, label="true (model) v_c")
+    if run.has("v_c_hat"):
+        ax.plot(run.t, run.signals["v_c_hat"] * MM, color="C2", lw=0.7, ls="--",
+                label="estimated from the integrated accelerometer v_c_hat")
+    if run.has("v_c", "v_c_hat"):
+        win = rail_hil_window(run)
+        r2 = tracking_kappa(run.signals["v_c_hat"][win], run.signals["v_c"][win])
+        ax.set_title(f"velocity estimate R² = {r2:.3f} (Eq. 21 form, from {run.t[win][0]:.1f} s)", fontsize=9)
+    ax.set_ylabel("carbody velocity [mm/s]")
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize=7, loc="upper right")
+    ax = axes[1]
+    if run.has("a_m"):
+        ax.plot(run.t, run.signals["a_m"], color="0.6", lw=0.5, label="measured (accelerometer) a_m")
+    if run.has("a_c"):
+        ax.plot(run.t, run.signals["a_c"], color="C0", lw=0.8, label="true (model) a_c")
+    ax.set_ylabel("carbody acceleration [m/s²]")
+    ax.set_xlabel("time [s]")
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize=7, loc="upper right")
+    fig.suptitle(_title(run, "rail HIL: carbody velocity and acceleration (seed 003 Fig. 15(b))"), fontsize=10)
+    fig.tight_layout()
+    return fig
+
+
 FIGURES = (
     ("time_histories.png", figure_time_histories),
     ("damper_loops.png", figure_damper_loops),
@@ -561,6 +708,9 @@ FIGURES = (
     ("rtds_force_velocity.png", figure_rtds_force_velocity),
     ("rtds_envelope.png", figure_rtds_envelope),
     ("rtds_spectra.png", figure_rtds_spectra),
+    ("rail_hil_force.png", figure_rail_hil_force),
+    ("rail_hil_current.png", figure_rail_hil_current),
+    ("rail_hil_carbody.png", figure_rail_hil_carbody),
 )
 
 

@@ -327,3 +327,100 @@ def test_envelope_boundary_satisfies_the_utilization_rule():
         v, fk = plot.envelope_boundary(50.0, 500.0, u)
         assert np.allclose(np.abs(fk) / 50.0 + (v / 500.0) ** 2, u)
         assert abs(fk.max() - 50.0 * u) < 1e-2 and abs(np.abs(v).max() - 500.0 * np.sqrt(u)) < 1e-9
+
+
+# --- rail HIL runs ------------------------------------------------------------------------------
+
+RAIL_UNITS = {"y_r": "m", "y_c": "m", "y_f": "m", "v_c": "m/s", "v_c_hat": "m/s", "a_c": "m/s^2",
+              "a_m": "m/s^2", "d_target": "m", "d": "m", "d_dot": "m/s", "f_desired": "N",
+              "f_measured": "N", "f_specimen": "N"}
+UNITS.update(RAIL_UNITS)
+RAIL_FIGURES = ("rail_hil_force.png", "rail_hil_current.png", "rail_hil_carbody.png")
+
+
+def rail_signals(duration=6.0, offset=30.0, amp=400.0):
+    """A 1.75 Hz carbody sway: F_d = C v_c_hat (amplitude `amp`), F_m = F_d + `offset` (so κ of
+    Eq. 21 over whole periods is 1 − 2 offset²/amp² exactly), a lagging coil current."""
+    t = np.arange(int(duration * 1000)) / 1000.0
+    w = 2 * np.pi * 1.75
+    v = 0.004 * np.sin(w * t)
+    v_hat = 0.004 * 0.97 * np.sin(w * (t - 0.004))
+    fd = amp * np.sin(w * t)
+    i_cmd = np.clip(np.abs(fd) / amp, 0, 1)
+    return {"t": t, "y_r": 0.004 * np.sin(w * t + 0.3), "y_c": -0.004 / w * np.cos(w * t), "y_f": 0.0 * t,
+            "v_c": v, "v_c_hat": v_hat, "a_c": 0.004 * w * np.cos(w * t),
+            "a_m": 0.004 * w * np.cos(w * t) + 0.005 * np.sin(2 * np.pi * 37 * t),
+            "d_target": 0.002 * np.sin(w * t), "d": 0.002 * np.sin(w * (t - 0.007)),
+            "d_dot": 0.002 * w * np.cos(w * (t - 0.007)), "f_desired": fd, "f_measured": fd + offset,
+            "f_specimen": fd + offset, "i_cmd": i_cmd, "i_coil": i_cmd * (1 - np.exp(-t / 0.02))}
+
+
+def rail_summary(window_start_s=2.0):
+    return {"kind": "rail_hil", "inverse": "tf_bpnn", "temperature_C": 45.0,
+            "tracking": {"kappa": 0.99, "rmse_N": 30.0, "window_start_s": window_start_s},
+            "stop": {"reason": "completed", "time_s": 6.0}}
+
+
+RAIL_ATTRS = {"scenario": "rail_mr_hil", "rate_hz": 1000.0, "rths_version": "0.1.0"}
+
+
+def test_rail_hil_run_writes_the_rail_figures_only(tmp_path, capsys):
+    run_dir = write_run(str(tmp_path / "rail"), rail_signals(), summary=rail_summary(), attrs=RAIL_ATTRS)
+    r = run_main(capsys, run_dir)
+    assert r.returncode == 0, r.stderr
+    assert [os.path.basename(p) for p in r.stdout.split()] == list(RAIL_FIGURES)
+    for p in r.stdout.split():
+        assert_nontrivial_png(p)
+
+
+def test_rail_hil_detected_by_channels_without_summary(tmp_path):
+    run_dir = write_run(str(tmp_path / "rail"), rail_signals(duration=2.0), attrs=RAIL_ATTRS)
+    run = plot.load_run(run_dir)
+    assert plot.is_rail_hil(run)
+    assert not plot.is_rtds(run)
+    assert plot.figure_time_histories(run) is None
+
+
+def test_tracking_kappa_is_equation_21():
+    # Over whole periods: Σ(F_m − F_d)² = N c², Σ(F_m − mean)² = N A²/2.
+    t = np.arange(4000) / 1000.0
+    fd = 400.0 * np.sin(2 * np.pi * 2.0 * t)
+    assert plot.tracking_kappa(fd + 30.0, fd) == pytest.approx(1 - 2 * 30.0**2 / 400.0**2, rel=1e-9)
+    # A measured force half the desired: κ = 1 − (A/2)²/(A/2)² = 0 (numerator = denominator).
+    assert plot.tracking_kappa(0.5 * fd, fd) == pytest.approx(0.0, abs=1e-12)
+    assert np.isnan(plot.tracking_kappa(np.ones(10), np.zeros(10)))
+
+
+def test_rail_hil_force_figure_uses_the_summary_window_and_damper_side_newtons(tmp_path):
+    # 6 s at 1.75 Hz from 2 s on is exactly 7 periods: κ = 1 − 2 (30/400)² over the window.
+    s = rail_signals(duration=6.0)
+    run = plot.load_run(write_run(str(tmp_path / "rail"), s, summary=rail_summary(2.0), attrs=RAIL_ATTRS))
+    win = plot.rail_hil_window(run)
+    assert run.t[win][0] == pytest.approx(2.0)
+    fig = plot.figure_rail_hil_force(run)
+    top = fig.axes[0]
+    assert top.get_ylabel() == "damper force [N]"
+    lines = {ln.get_label(): ln for ln in top.lines}
+    np.testing.assert_allclose(lines["measured F_m (load cell)"].get_ydata(), s["f_measured"], rtol=0, atol=0)
+    kappa = 1 - 2 * (30.0 / 400.0) ** 2
+    assert f"κ = {kappa:.3f}" in top.get_title()
+    assert "RMSE = 30.0 N" in top.get_title()
+    assert "tf_bpnn" in top.get_title() and "45 °C" in top.get_title()
+    plt.close(fig)
+
+
+def test_rail_hil_carbody_figure_shows_estimated_and_true_velocity_in_mm_s(tmp_path):
+    s = rail_signals()
+    run = plot.load_run(write_run(str(tmp_path / "rail"), s, summary=rail_summary(), attrs=RAIL_ATTRS))
+    fig = plot.figure_rail_hil_carbody(run)
+    vel = {ln.get_label(): ln for ln in fig.axes[0].lines}
+    np.testing.assert_allclose(vel["true (model) v_c"].get_ydata(), s["v_c"] * 1e3, rtol=1e-12)
+    np.testing.assert_allclose(vel["estimated from the integrated accelerometer v_c_hat"].get_ydata(),
+                               s["v_c_hat"] * 1e3, rtol=1e-12)
+    assert fig.axes[0].get_ylabel() == "carbody velocity [mm/s]"
+    assert fig.axes[1].get_ylabel() == "carbody acceleration [m/s²]"
+    plt.close(fig)
+    cur = plot.figure_rail_hil_current(run)
+    labels = [ln.get_label() for ln in cur.axes[0].lines]
+    assert labels == ["command (inverse model) i_cmd", "coil current (fuzzy PI loop) i_coil"]
+    plt.close(cur)
