@@ -1,6 +1,10 @@
 #include "rths/identification/mr_model_comparison.h"
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <memory>
 #include <numbers>
 
@@ -235,11 +239,72 @@ nlohmann::json MrComparisonResult::ToJson() const {
                           {"band_17_18Hz_amplitude_error", m.band_amplitude_error},
                           {"evaluations", m.evaluations}};
   };
+  using S = Seed003Comparison;
   return {{"bmm", one(bmm)},
           {"bouc_wen", one(bouc_wen)},
           {"truth_validation_rms_N", truth_validation_rms_N},
-          {"seed003", {{"bmm_rmse_N", 55.7}, {"bouc_wen_rmse_N", 103.1},
-                       {"bmm_band_error", 0.075}, {"bouc_wen_band_error", 0.27}}}};
+          {"seed003", {{"bmm_rmse_N", S::kBmmRmseN}, {"bouc_wen_rmse_N", S::kBoucWenRmseN},
+                       {"bmm_band_error", S::kBmmBandError}, {"bouc_wen_band_error", S::kBoucWenBandError}}}};
+}
+
+std::string MrComparisonResult::ToCsv() const {
+  using S = Seed003Comparison;
+  std::string out =
+      "model,validation_rmse_N,seed003_rmse_N,band_17_18Hz_amplitude_error_pct,seed003_band_error_pct,"
+      "fit_rmse_N,evaluations,truth_validation_rms_N\n";
+  auto row = [&](const char* name, const ModelScore& m, double seed_rmse, double seed_band) {
+    out += fmt::format("{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g}\n", name, m.validation_rmse_N, seed_rmse,
+                       100.0 * m.band_amplitude_error, 100.0 * seed_band, m.fit_rmse_N, m.evaluations,
+                       truth_validation_rms_N);
+  };
+  row("bmm", bmm, S::kBmmRmseN, S::kBmmBandError);
+  row("bouc_wen", bouc_wen, S::kBoucWenRmseN, S::kBoucWenBandError);
+  return out;
+}
+
+std::string MrComparisonResult::ToText() const {
+  using S = Seed003Comparison;
+  std::string out = fmt::format("{:<10}{:>22}{:>12}{:>26}{:>12}{:>16}{:>8}\n", "model", "validation RMSE [N]",
+                                "seed [N]", "17-18 Hz amp. error [%]", "seed [%]", "fit RMSE [N]", "evals");
+  auto row = [&](const char* name, const ModelScore& m, double seed_rmse, double seed_band) {
+    out += fmt::format("{:<10}{:>22.1f}{:>12.1f}{:>26.1f}{:>12.1f}{:>16.1f}{:>8}\n", name, m.validation_rmse_N,
+                       seed_rmse, 100.0 * m.band_amplitude_error, 100.0 * seed_band, m.fit_rmse_N, m.evaluations);
+  };
+  row("BMM", bmm, S::kBmmRmseN, S::kBmmBandError);
+  row("Bouc-Wen", bouc_wen, S::kBoucWenRmseN, S::kBoucWenBandError);
+  out += fmt::format("truth validation force RMS {:.1f} N (the scale of the RMSEs)\n", truth_validation_rms_N);
+  return out;
+}
+
+void WriteComparisonFiles(const MrComparisonResult& r, const MrComparisonSpec& s, const std::string& dir) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  nlohmann::json j = r.ToJson();
+  j["spec"] = {{"global_evaluations", s.global_evaluations},
+               {"local_evaluations", s.local_evaluations},
+               {"seed", s.seed},
+               {"noise_N", s.noise_N},
+               {"currents_A", s.currents},
+               {"sweep_seconds", s.sweep_seconds},
+               {"truth_effects",
+                {{"field_lag_s", s.effects.field_lag_s}, {"dahl_stiffness_N_per_m", s.effects.dahl_stiffness},
+                 {"dahl_force_N", s.effects.dahl_force}, {"moving_mass_kg", s.effects.moving_mass_kg}}},
+               {"truth_tau1_at_0p4A_Pa", s.truth.YieldStressAt(0.4)}};
+  const std::string header = fmt::format(
+      "BMM vs Bouc-Wen comparator (seed 003 \"Test for MR damper model\"), both identified on the emulated truth "
+      "damper\n(BMM + {} ms field lag + Dahl friction {} N + {} kg + {} N noise; tau1(0.4 A) = {:.0f} Pa), "
+      "{} + {} evaluations per model, seed {}\n",
+      1e3 * s.effects.field_lag_s, s.effects.dahl_force, s.effects.moving_mass_kg, s.noise_N, s.truth.YieldStressAt(0.4),
+      s.global_evaluations, s.local_evaluations, s.seed);
+  for (const auto& [name, text] : {std::pair<std::string, std::string>{"comparison.json", j.dump(2) + "\n"},
+                                   {"comparison.csv", r.ToCsv()},
+                                   {"comparison.txt", header + r.ToText()}}) {
+    const fs::path path = fs::path(dir) / name;
+    std::ofstream f(path);
+    f << text;
+    f.close();
+    if (!f) throw std::runtime_error(path.string() + ": error writing the comparison table");
+  }
 }
 
 }  // namespace rths::identification

@@ -22,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "rths/dampers/bmm_damper.h"
@@ -56,7 +57,22 @@ struct MrComparisonResult {
   ModelScore bmm, bouc_wen;
   double truth_validation_rms_N = 0;  // RMS of the truth's validation force (scale)
   nlohmann::json ToJson() const;
+  // The comparator table beside seed 003's numbers (55.7 / 103.1 N, 7.5 / 27 %): one row per
+  // model, CSV (header line + 2 rows) and an aligned text table.
+  std::string ToCsv() const;
+  std::string ToText() const;
 };
+
+// Seed 003 "Test for MR damper model": validation RMSE and 17–18 Hz amplitude error.
+struct Seed003Comparison {
+  static constexpr double kBmmRmseN = 55.7, kBoucWenRmseN = 103.1;
+  static constexpr double kBmmBandError = 0.075, kBoucWenBandError = 0.27;
+};
+
+// Writes dir/comparison.json (ToJson plus the spec: budget, seed, truth effects, currents),
+// dir/comparison.csv and dir/comparison.txt; creates dir. Throws std::runtime_error naming the
+// file on a write error.
+void WriteComparisonFiles(const MrComparisonResult& r, const MrComparisonSpec& s, const std::string& dir);
 
 // Records of the truth damper (noise from `seed`).
 std::vector<ForceRecord> TruthIdentificationRecords(const MrComparisonSpec& s);

@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <numbers>
+#include <sstream>
 
 namespace rths::identification {
 namespace {
@@ -48,6 +51,63 @@ TEST(MrModelComparison, SmallBudgetRunScoresBothModels) {
   const auto j = r.ToJson();
   EXPECT_TRUE(j["bmm"]["validation_rmse_N"].is_number());
   EXPECT_EQ(j["seed003"]["bmm_rmse_N"], 55.7);
+}
+
+}  // namespace
+}  // namespace rths::identification
+
+namespace rths::identification {
+namespace {
+
+// Split one CSV line at commas.
+std::vector<std::string> Cells(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string c; std::getline(ss, c, ',');) out.push_back(c);
+  return out;
+}
+
+// The comparator table as files: the CSV/JSON/text rows carry each model's scores next to the
+// seed's 55.7 / 103.1 N and 7.5 / 27 %.
+TEST(MrModelComparison, WritesTheComparatorTableFiles) {
+  MrComparisonSpec s;
+  s.currents = {0.2, 0.8};
+  s.sweep_seconds = 1.0;
+  s.global_evaluations = 6;
+  s.local_evaluations = 4;
+  const MrComparisonResult r = CompareMrModels(s);
+  const auto dir = std::filesystem::temp_directory_path() / "rths_compare_mr_models_test";
+  std::filesystem::remove_all(dir);
+  WriteComparisonFiles(r, s, dir.string());
+  std::ifstream csv(dir / "comparison.csv");
+  std::string header, bmm, bw, extra;
+  std::getline(csv, header);
+  std::getline(csv, bmm);
+  std::getline(csv, bw);
+  EXPECT_FALSE(std::getline(csv, extra) && !extra.empty());
+  const auto h = Cells(header), b = Cells(bmm), w = Cells(bw);
+  ASSERT_EQ(h.size(), 8u);
+  ASSERT_EQ(b.size(), h.size());
+  ASSERT_EQ(w.size(), h.size());
+  EXPECT_EQ(h[1], "validation_rmse_N");
+  EXPECT_EQ(b[0], "bmm");
+  EXPECT_EQ(w[0], "bouc_wen");
+  EXPECT_NEAR(std::stod(b[1]), r.bmm.validation_rmse_N, 1e-5 * r.bmm.validation_rmse_N);
+  EXPECT_NEAR(std::stod(w[1]), r.bouc_wen.validation_rmse_N, 1e-5 * r.bouc_wen.validation_rmse_N);
+  EXPECT_EQ(std::stod(b[2]), 55.7);
+  EXPECT_EQ(std::stod(w[2]), 103.1);
+  EXPECT_NEAR(std::stod(b[3]), 100 * r.bmm.band_amplitude_error, 1e-4 * (1 + 100 * r.bmm.band_amplitude_error));
+  EXPECT_EQ(std::stod(b[4]), 7.5);
+  EXPECT_EQ(std::stod(w[4]), 27.0);
+  nlohmann::json j;
+  std::ifstream(dir / "comparison.json") >> j;
+  EXPECT_DOUBLE_EQ(j["bmm"]["validation_rmse_N"].get<double>(), r.bmm.validation_rmse_N);
+  EXPECT_EQ(j["spec"]["global_evaluations"], 6);
+  EXPECT_EQ(j["seed003"]["bouc_wen_band_error"], 0.27);
+  std::ifstream txt(dir / "comparison.txt");
+  const std::string text((std::istreambuf_iterator<char>(txt)), std::istreambuf_iterator<char>());
+  for (const char* part : {"BMM", "Bouc-Wen", "55.7", "103.1", "7.5", "27.0", "validation RMSE"})
+    EXPECT_NE(text.find(part), std::string::npos) << part;
 }
 
 }  // namespace
