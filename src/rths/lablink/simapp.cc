@@ -178,6 +178,9 @@ long SimAppServer::Serve(SimAppSpecimen& specimen, double timeout_s) {
       throw std::runtime_error(fmt::format("{}: no complete message ({} f64) within {} s", client, ds, timeout_s));
     }
     ++messages;
+    // Acknowledge at once: a client that leaves Nagle on (OpenSees' TCP_Socket does) would
+    // otherwise wait for our delayed ACK (up to 40 ms) before sending its next small message.
+    setsockopt(c.fd, IPPROTO_TCP, TCP_QUICKACK, &one, sizeof one);
     const double av = r[0];
     if (!(std::isfinite(av) && av == std::floor(av) && std::fabs(av) < 1e6))
       throw std::runtime_error(fmt::format("{}: message {}: action slot = {} is not an integer", client, messages, av));
