@@ -2,6 +2,8 @@
 #   make demo   install what is missing, build, run the seed-002 benchmark table
 #   make test   install, build, run every test (ctest: C++ and Python)
 #   make bench  install, build, run the benchmarks
+#   make fuzz   install, build the libFuzzer targets with clang in $(FUZZ_BUILD), run each for
+#               FUZZ_SECONDS (default 180)
 
 BUILD ?= build
 JOBS  ?= $(shell nproc)
@@ -11,7 +13,10 @@ SHARED_DATA := $(abspath ../shared/data)
 RTHS_DATA_PATH ?= $(if $(wildcard $(SHARED_DATA)),$(SHARED_DATA),)
 export RTHS_DATA_PATH
 
-.PHONY: all deps build demo test bench clean
+FUZZ_BUILD   ?= build-fuzz
+FUZZ_SECONDS ?= 180
+
+.PHONY: all deps build demo test bench fuzz clean
 
 all: build
 
@@ -31,5 +36,13 @@ test: build
 bench: build
 	@scripts/bench $(BUILD)
 
+fuzz: deps
+	@command -v clang++ >/dev/null || (echo "make fuzz needs clang (apt-get install clang)"; exit 1)
+	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRTHS_FUZZ=ON -DRTHS_BUILD_TESTS=OFF -DRTHS_BUILD_BENCH=OFF \
+	  > $(FUZZ_BUILD).configure.log 2>&1 || (cat $(FUZZ_BUILD).configure.log; exit 1)
+	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target wire_decode_fuzz scenario_fuzz
+	@scripts/fuzz $(FUZZ_BUILD) $(FUZZ_SECONDS)
+
 clean:
-	rm -rf $(BUILD) $(BUILD).configure.log
+	rm -rf $(BUILD) $(BUILD).configure.log $(FUZZ_BUILD) $(FUZZ_BUILD).configure.log

@@ -4,6 +4,8 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <stdexcept>
 
@@ -146,6 +148,38 @@ TEST(Wire, LayoutDifferenceNamesWhatDiffers) {
   EXPECT_EQ(DescribeLayoutDifference(a, a), "");
   EXPECT_EQ(DescribeLayoutDifference(a, b),
             "rate 1024 Hz here, 4096 Hz at the rig; feedback channel 0: 'force' here, 'f' at the rig");
+}
+
+// fuzz/make_wire_corpus.py encodes datagrams from the documented format with Python's struct and
+// zlib: an independent encoder, which Decode must accept, and whose invalid seeds it must refuse.
+TEST(Wire, DatagramsFromAnIndependentEncoderDecode) {
+  auto read = [](const char* name) {
+    std::ifstream in(std::string(RTHS_SOURCE_DIR) + "/fuzz/corpus/wire_decode/" + name, std::ios::binary);
+    EXPECT_TRUE(in) << name;
+    return std::vector<std::uint8_t>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  };
+  Header h;
+  std::span<const std::uint8_t> p;
+  const auto cmd = read("command_2ch");
+  ASSERT_EQ(Decode(cmd, &h, &p), DecodeError::kOk);
+  EXPECT_EQ(h.type, MessageType::kCommand);
+  EXPECT_EQ(h.session, 0x1234ABCDu);
+  EXPECT_EQ(h.tick, 41u);
+  EXPECT_EQ(h.sequence, 42u);
+  double v[2];
+  DecodeValues(p, v);
+  EXPECT_EQ(v[0], 0.0125);
+  EXPECT_EQ(v[1], 0.8);
+  const auto hello = read("hello");
+  ASSERT_EQ(Decode(hello, &h, &p), DecodeError::kOk);
+  Layout l;
+  ASSERT_EQ(DecodeLayout(p, &l), DecodeError::kOk);
+  EXPECT_EQ(l, (Layout{1024.0, {"x_cmd_m", "current_A"}, {"force_N", "x_meas_m"}}));
+  EXPECT_EQ(Decode(read("bye"), &h, &p), DecodeError::kOk);
+  EXPECT_EQ(Decode(read("bad_crc"), &h, &p), DecodeError::kBadChecksum);
+  EXPECT_EQ(Decode(read("version2"), &h, &p), DecodeError::kBadVersion);
+  EXPECT_EQ(Decode(read("bad_count"), &h, &p), DecodeError::kBadLength);
+  EXPECT_EQ(Decode(read("nan_value"), &h, &p), DecodeError::kBadValue);
 }
 
 }  // namespace

@@ -1,0 +1,43 @@
+// Replays saved fuzz corpora through a target's LLVMFuzzerTestOneInput without libFuzzer, so
+// that the ordinary build (`make test`) runs every saved input as a regression test.
+//   replay FILE_OR_DIR...   exit 0 when every input ran (a finding aborts the process)
+#include <algorithm>
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <vector>
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size);
+
+int main(int argc, char** argv) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> files;
+  for (int i = 1; i < argc; ++i) {
+    const fs::path p(argv[i]);
+    if (fs::is_directory(p)) {
+      for (const auto& e : fs::directory_iterator(p))
+        if (e.is_regular_file()) files.push_back(e.path());
+    } else if (fs::is_regular_file(p)) {
+      files.push_back(p);
+    } else {
+      std::fprintf(stderr, "replay: %s: no such file or directory\n", argv[i]);
+      return 2;
+    }
+  }
+  if (files.empty()) {
+    std::fprintf(stderr, "replay: no corpus files given\n");
+    return 2;
+  }
+  std::sort(files.begin(), files.end());
+  for (const fs::path& f : files) {
+    std::ifstream in(f, std::ios::binary);
+    const std::vector<char> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::fprintf(stderr, "replay: %s (%zu bytes)\n", f.c_str(), bytes.size());
+    LLVMFuzzerTestOneInput(reinterpret_cast<const std::uint8_t*>(bytes.data()), bytes.size());
+  }
+  std::printf("replay: %zu inputs ran\n", files.size());
+  return 0;
+}
