@@ -1,6 +1,10 @@
 // rths — the command-line tool.
 //
 //   rths run SCENARIO.toml [--set key=value]... [--out DIR] [--csv] [--quiet]
+//            [--mode virtual|realtime|lab] [--lab HOST:PORT] [--rt-priority P] [--rt-cpu C] ...
+//   rths lab --listen HOST:PORT SCENARIO.toml [--set ...] [--faults SPEC] [--sessions N]
+//   rths lab --simapp HOST:PORT SCENARIO.toml [--set ...]   (OpenFresco/OpenSees SimApp, TCP)
+//   rths recover DIR|FILE.journal [--out FILE.h5]
 //   rths table SCENARIO.toml --vary key=a,b,... [--vary ...] [--set ...] [--out DIR]
 //   rths plot DIR [--out OUTDIR]
 //   rths stability FILE.toml [--json]     (a [dde] table, or a rotor-blade scenario)
@@ -21,6 +25,8 @@
 #include <iostream>
 
 #include "rths/core/error.h"
+#include "rths/runtime/journal.h"
+#include "rths/scenario/modes.h"
 #include "rths/scenario/run.h"
 #include "rths/scenario/scenario.h"
 #include "cli_util.h"
@@ -31,13 +37,16 @@
 namespace {
 
 std::atomic<const char*> g_stop{nullptr};
-extern "C" void OnSignal(int) { g_stop.store("signal"); }
+std::atomic<bool> g_stop_bool{false};
+extern "C" void OnSignal(int) {
+  g_stop.store("signal");
+  g_stop_bool.store(true);
+}
 
 int CmdRun(const std::string& path, const std::vector<std::string>& sets, std::string out, bool csv,
-           bool quiet) {
+           bool quiet, rths::scenario::RunOptions o) {
   auto s = rths::scenario::LoadScenario(path, sets);
   if (out.empty()) out = fmt::format("runs/{}-{}", s.name, rths::apps::Timestamp());
-  rths::scenario::RunOptions o;
   o.out_dir = out;
   o.csv = csv;
   o.stop_flag = &g_stop;
@@ -50,6 +59,47 @@ int CmdRun(const std::string& path, const std::vector<std::string>& sets, std::s
     std::cout << (i ? ", " : "") << std::filesystem::path(r.files[i]).filename().string();
   std::cout << ")\n";
   return r.exit_code;
+}
+
+int CmdLab(const std::string& path, const std::vector<std::string>& sets, const std::string& listen,
+           const std::string& simapp, const std::string& faults, bool allow_remote, int sessions, double idle_s) {
+  auto s = rths::scenario::LoadScenario(path, sets);
+  rths::scenario::LabServeOptions o;
+  o.listen = simapp.empty() ? listen : simapp;
+  o.allow_remote = allow_remote;
+  o.sessions = sessions;
+  o.idle_timeout_s = idle_s;
+  if (!faults.empty()) {
+    try {
+      o.faults = rths::lablink::ParseFaults(faults);
+    } catch (const std::exception& e) {
+      throw rths::ConfigError(fmt::format("--faults '{}': {}", faults, e.what()));
+    }
+  }
+  o.log = [](const std::string& m) { std::fprintf(stderr, "%s\n", m.c_str()); };
+  const bool sim = !simapp.empty();
+  o.on_listening = [&](int port) {
+    std::fprintf(stdout, "rths lab: %s rig of %s listening on %s:%d\n", sim ? "SimApp (TCP)" : "lab-link (UDP)",
+                 s.path.c_str(), rths::lablink::ParseEndpoint(o.listen).host.c_str(), port);
+    std::fflush(stdout);
+  };
+  if (sim) return rths::scenario::ServeSimApp(s, o, idle_s, &g_stop_bool);
+  return rths::scenario::ServeLab(s, o, &g_stop_bool);
+}
+
+int CmdRecover(const std::string& in, std::string out) {
+  namespace fs = std::filesystem;
+  fs::path j = in;
+  if (fs::is_directory(j)) j /= "signals.journal";
+  if (!fs::exists(j)) throw rths::ConfigError(fmt::format("{}: no such journal (rths recover takes a run directory or its signals.journal)", j.string()));
+  if (out.empty()) out = (j.parent_path() / "signals.h5").string();
+  auto info = rths::runtime::RecoverToHdf5(j.string(), out);
+  std::cout << fmt::format("recovered {} samples ({:.3f} s at {} Hz) from {} into {}{}{}\n", info.samples,
+                           info.file_info.rate_hz > 0 ? static_cast<double>(info.samples) / info.file_info.rate_hz : 0.0,
+                           info.file_info.rate_hz, j.string(), out,
+                           info.closed_cleanly ? "" : " (the run did not end cleanly)",
+                           info.torn_tail ? "; a torn last record was dropped" : "");
+  return 0;
 }
 
 int CmdPlot(const std::string& dir, const std::string& out) {
@@ -78,6 +128,37 @@ int main(int argc, char** argv) {
   run->add_option("--out", out, "Output directory (default runs/<scenario>-<timestamp>/)");
   run->add_flag("--csv", csv, "Also write signals.csv");
   run->add_flag("--quiet", quiet, "No progress output");
+  rths::scenario::RunOptions run_opts;
+  std::string link_policy = "hold";
+  run->add_option("--mode", run_opts.mode, "virtual (as fast as possible), realtime (paced by the clock) or lab (paced, against `rths lab`)")
+      ->check(CLI::IsMember(rths::scenario::RunModes()));
+  run->add_option("--lab", run_opts.lab, "The rig's address for --mode lab: HOST:PORT of `rths lab --listen`");
+  run->add_flag("--allow-remote", run_opts.allow_remote, "Allow a non-loopback rig address");
+  run->add_option("--rt-priority", run_opts.rt_priority, "SCHED_FIFO priority of the step thread (0: do not ask; default 80)")->check(CLI::Range(0, 99));
+  run->add_option("--rt-cpu", run_opts.rt_cpu, "Pin the step thread to this CPU (default: not pinned)")->check(CLI::Range(-1, 4095));
+  run->add_option("--overrun-abort", run_opts.abort_after_overruns, "Consecutive overruns that trip the failsafe (0: never; default 10)")->check(CLI::Range(0, 1000000));
+  run->add_option("--link-policy", link_policy, "Missing lab-link reply: hold (last feedback) or extrapolate (linear)")->check(CLI::IsMember({"hold", "extrapolate"}));
+  run->add_option("--link-max-missing", run_opts.link.max_missing, "Consecutive missing replies filled before the link counts as lost (default 5)")->check(CLI::Range(0, 100000));
+  run->add_option("--link-timeout-ms", run_opts.link.reply_timeout_s, "Reply deadline in ms (default: one loop period)")->check(CLI::Range(0.0, 10000.0));
+
+  std::string lab_listen, lab_simapp, lab_faults;
+  bool lab_allow_remote = false;
+  int lab_sessions = 0;
+  double lab_idle = 5.0;
+  auto* lab = app.add_subcommand("lab", "Run the emulated rig (actuator, specimen, sensors) of a scenario as its own process, serving the lab link (UDP) or the OpenFresco SimApp protocol (TCP)");
+  lab->add_option("scenario", path, "Scenario file (.toml)")->required();
+  lab->add_option("--set", sets, "Override a scenario key: key=value (TOML value); repeatable");
+  lab->add_option("--listen", lab_listen, "Serve the lab link on HOST:PORT (UDP; loopback unless --allow-remote)");
+  lab->add_option("--simapp", lab_simapp, "Serve the damper as an OpenFresco/OpenSees SimApp specimen on HOST:PORT (TCP)");
+  lab->add_option("--faults", lab_faults, "Inject link faults into the replies: drop=P,dup=P,reorder=P,stall_at=S,stall=S,seed=N");
+  lab->add_flag("--allow-remote", lab_allow_remote, "Allow binding a non-loopback address");
+  lab->add_option("--sessions", lab_sessions, "Serve this many sessions, then exit (default: until interrupted)")->check(CLI::Range(0, 1000000));
+  lab->add_option("--idle-timeout", lab_idle, "Seconds without a datagram that end a session (default 5)")->check(CLI::Range(0.01, 86400.0));
+
+  std::string recover_in, recover_out;
+  auto* recover = app.add_subcommand("recover", "Turn the signals.journal of an interrupted or killed run into signals.h5");
+  recover->add_option("journal", recover_in, "Run directory or its signals.journal")->required();
+  recover->add_option("--out", recover_out, "HDF5 file to write (default: signals.h5 beside the journal)");
 
   auto* table = app.add_subcommand("table", "Run variants and print the seed 002 Table 1 layout");
   table->add_option("scenario", path, "Scenario file (.toml)")->required();
@@ -118,7 +199,18 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   try {
-    if (*run) return CmdRun(path, sets, out, csv, quiet);
+    if (*run) {
+      run_opts.link.policy = link_policy == "extrapolate" ? rths::lablink::MissingPolicy::kExtrapolate
+                                                          : rths::lablink::MissingPolicy::kHold;
+      run_opts.link.reply_timeout_s *= 1e-3;
+      return CmdRun(path, sets, out, csv, quiet, run_opts);
+    }
+    if (*lab) {
+      if (lab_listen.empty() == lab_simapp.empty())
+        throw rths::ConfigError("rths lab needs exactly one of --listen HOST:PORT (lab link) or --simapp HOST:PORT (SimApp)");
+      return CmdLab(path, sets, lab_listen, lab_simapp, lab_faults, lab_allow_remote, lab_sessions, lab_idle);
+    }
+    if (*recover) return CmdRecover(recover_in, recover_out);
     if (*table) return rths::apps::CmdTable(path, varies, sets, out, signals, quiet, &g_stop);
     if (*plot) return CmdPlot(plot_dir, out);
     if (*sweep) return rths::apps::CmdSweep(sweep_file, out, sweep_threads, quiet, !no_plots, &g_stop);

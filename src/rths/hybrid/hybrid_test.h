@@ -108,6 +108,7 @@ class HybridTest {
   void WatchStopFlag(const std::atomic<const char*>* flag) noexcept { external_stop_ = flag; }
 
   const Recording& recording() const { return rec_; }
+  Recording& recording() { return rec_; }  // e.g. to attach a sink (the journal) before Run
   const StopInfo& stop() const { return stop_; }
   Tick tick() const { return k_; }
   const TestParts& parts() const { return p_; }

@@ -116,6 +116,8 @@ class RotorRtdsTest {
   void WatchStopFlag(const std::atomic<const char*>* flag) noexcept { external_stop_ = flag; }
 
   const Recording& recording() const { return rec_; }
+  Recording& recording() { return rec_; }  // e.g. to attach a sink (the journal) before Run
+  std::size_t capacity() const { return rec_.capacity(); }
   const StopInfo& stop() const { return stop_; }
   const EnvelopeStats& envelope_stats() const { return env_; }
   const RotorRtdsParts& parts() const { return p_; }

@@ -1,4 +1,5 @@
 #include "rths/scenario/rotor_rtds.h"
+#include "rths/scenario/modes.h"
 
 #include <fmt/format.h>
 
@@ -382,7 +383,7 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
   const RotorRtdsSetup c = ReadRotorRtds(s);
   auto t0 = std::chrono::steady_clock::now();
   RunResult res;
-  res.summary = SummaryHeader(s, "rotor_rtds");
+  res.summary = SummaryHeader(s, "rotor_rtds", o.mode);
   nlohmann::json& j = res.summary;
   j["rate_hz"] = c.rate_hz;
   j["duration_s"] = c.duration_s;
@@ -465,9 +466,12 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
   auto t_start = std::chrono::steady_clock::now();
   hybrid::RotorRtdsTest test(c.MakeParts(a, b));
   test.WatchStopFlag(o.stop_flag);
-  std::function<void(Tick, Tick)> progress;
-  if (o.progress) progress = [&](Tick k, Tick n) { o.progress(n ? static_cast<double>(k) / n : 1.0); };
-  const hybrid::StopInfo stop = test.Run(progress, std::max<Tick>(1, test.parts().steps / 100));
+  // Virtual or realtime (the identification sweep and the prediction above run virtually).
+  StepLoop loop(o, s, c.rate_hz, test.recording());
+  nlohmann::json realtime = loop.Run([&] { return test.Step(); }, [&](const char* why) { test.RequestStop(why); },
+                                     test.capacity(), static_cast<std::uint64_t>(test.parts().steps));
+  const hybrid::StopInfo stop = test.stop();
+  if (!realtime.is_null()) j["realtime"] = realtime;
   t_test = since(t_start);
   const auto& rec = test.recording();
   const double dt = test.parts().time.dt();
@@ -585,8 +589,9 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
   res.exit_code = stop.reason == "completed" ? 0 : 3;
 
   WriteRunFiles(o, rec,
-                {s.name, c.rate_hz, {{"kind", "rotor_rtds"}, {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}},
+                {s.name, c.rate_hz, {{"kind", "rotor_rtds"}, {"mode", o.mode}, {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}},
                 res);
+  loop.FinishJournal(std::string(stop.reason), o.write_signals && !o.out_dir.empty());
   if (!o.out_dir.empty() && c.scan_enabled) {
     std::string csv = (fs::path(o.out_dir) / "scan.csv").string();
     std::ofstream f(csv);

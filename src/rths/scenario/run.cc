@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -14,6 +15,7 @@
 #include "rths/core/units.h"
 #include "rths/runtime/signal_files.h"
 #include "rths/scenario/characterization.h"
+#include "rths/scenario/modes.h"
 #include "rths/scenario/rail_hil.h"
 #include "rths/scenario/rotor_rtds.h"
 #include "rths/scenario/rotor_steady_state.h"
@@ -69,6 +71,14 @@ nlohmann::json Tracking(const Recording& rec, const Recording* reference, int fl
 }
 
 RunResult RunScenario(const Scenario& s, const RunOptions& o) {
+  if (std::find(RunModes().begin(), RunModes().end(), o.mode) == RunModes().end())
+    throw ConfigError(fmt::format("unknown mode \"{}\" (allowed: virtual, realtime, lab)", o.mode));
+  if (o.mode == "lab" && !IsHybridKind(s))
+    throw ConfigError::At(s.path, "kind", fmt::format("\"{}\"", s.root["kind"].value_or(std::string())),
+                          "--mode lab runs hybrid-test scenarios (the building benchmark and others without a kind); this kind runs in virtual or realtime mode");
+  if (o.mode == "realtime" && !IsHybridKind(s) && !IsRotorRtds(s))
+    throw ConfigError::At(s.path, "kind", fmt::format("\"{}\"", s.root["kind"].value_or(std::string())),
+                          "--mode realtime runs hybrid-test scenarios and kind rotor_rtds; this kind runs in virtual mode");
   if (IsCharacterization(s)) return RunCharacterization(s, o);
   if (IsRotorRtds(s)) return RunRotorRtds(s, o);
   if (IsRailHil(s)) return RunRailHil(s, o);
@@ -85,15 +95,24 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
   const auto steps = built.parts.steps;
   hybrid::HybridTest test(std::move(built.parts));
   test.WatchStopFlag(o.stop_flag);
+  RemoteLab* remote = nullptr;
+  if (o.mode == "lab") {
+    if (o.lab.empty()) throw ConfigError("--mode lab needs the rig's address: --lab HOST:PORT (the `rths lab --listen` of the same scenario)");
+    auto lab = std::make_unique<RemoteLab>(o.lab, info.rate_hz, o.link, o.allow_remote);
+    remote = lab.get();
+    test.SetLab(std::move(lab));
+  }
 
   auto t0 = std::chrono::steady_clock::now();
-  std::function<void(Tick, Tick)> progress;
-  if (o.progress) progress = [&](Tick k, Tick n) { o.progress(n ? static_cast<double>(k) / n : 1.0); };
-  hybrid::StopInfo stop = test.Run(progress, std::max<Tick>(1, steps / 100));
+  StepLoop loop(o, s, info.rate_hz, test.recording());
+  nlohmann::json realtime = loop.Run([&] { return test.Step(); }, [&](const char* why) { test.RequestTrip(why); },
+                                     test.capacity(), static_cast<std::uint64_t>(steps));
+  if (remote) remote->Close();
+  hybrid::StopInfo stop = test.stop();
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   RunResult r;
-  r.summary = SummaryHeader(s, "");
+  r.summary = SummaryHeader(s, "", o.mode);
   nlohmann::json& j = r.summary;
   j["control"] = info.control;
   j["setup"] = info.setup;
@@ -146,23 +165,35 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
                  {"steps_per_s", wall > 0 ? static_cast<double>(test.tick()) / wall : 0.0},
                  {"wall_per_simulated_s", stop.time_s > 0 ? wall / stop.time_s : 0.0}};
   j["recording"] = {{"samples", test.recording().size()}, {"overflows", test.recording().overflows()}};
+  if (!realtime.is_null()) j["realtime"] = realtime;
+  if (remote) j["lab"] = LabJson(remote->client().stats(), o.lab);
   r.exit_code = stop.reason == "completed" ? 0 : 3;
 
   WriteRunFiles(o, test.recording(),
                 {s.name, info.rate_hz,
-                 {{"control", info.control}, {"setup", info.setup},
+                 {{"control", info.control}, {"setup", info.setup}, {"mode", o.mode},
                   {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}},
                 r);
+  loop.FinishJournal(std::string(stop.reason), o.write_signals && !o.out_dir.empty());
   return r;
 }
 
-nlohmann::json SummaryHeader(const Scenario& s, std::string_view kind) {
+const std::vector<std::string>& RunModes() {
+  static const std::vector<std::string> m{"virtual", "realtime", "lab"};
+  return m;
+}
+
+bool IsHybridKind(const Scenario& s) {
+  return !IsCharacterization(s) && !IsRotorRtds(s) && !IsRailHil(s) && !IsRotorSteadyState(s);
+}
+
+nlohmann::json SummaryHeader(const Scenario& s, std::string_view kind, std::string_view mode) {
   nlohmann::json j;
   j["rths_version"] = RTHS_VERSION;
   j["scenario"] = s.name;
   j["scenario_file"] = s.path;
   j["overrides"] = s.overrides;
-  j["mode"] = "virtual";
+  j["mode"] = std::string(mode);
   if (!kind.empty()) j["kind"] = std::string(kind);
   return j;
 }

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "rths/core/recording.h"
+#include "rths/lablink/udp_link.h"
 #include "rths/runtime/signal_files.h"
 #include "rths/scenario/build.h"
 
@@ -24,7 +25,21 @@ struct RunOptions {
   std::function<void(double fraction)> progress;  // called about 100 times per run
   std::function<void(const std::string&)> message;  // one-line notes before/while running (may be empty)
   const std::atomic<const char*>* stop_flag = nullptr;  // non-null value stops the run (signal)
+
+  // How the test runs (modes.h): "virtual" (as fast as possible), "realtime" (paced by the clock
+  // on the real-time executive) or "lab" (paced, the lab side in an `rths lab` process at `lab`).
+  std::string mode = "virtual";
+  std::string lab;                 // HOST:PORT of the rig (mode "lab")
+  bool allow_remote = false;       // allow a non-loopback rig address
+  lablink::ClientOptions link;     // missing-reply policy of the lab link
+  int rt_priority = 80;            // SCHED_FIFO priority of the step thread (0: do not ask)
+  int rt_cpu = -1;                 // CPU the step thread is pinned to (-1: not pinned)
+  int abort_after_overruns = 10;   // consecutive overruns that trip the failsafe (0: never)
+  double journal_flush_s = 0.25;   // the crash-safe journal's flush interval (realtime, lab)
 };
+
+// The run modes, in documentation order.
+const std::vector<std::string>& RunModes();
 
 struct RunResult {
   nlohmann::json summary;  // exactly what summary.json holds
@@ -39,7 +54,10 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o);
 
 // The keys every summary.json starts with: rths_version, scenario, scenario_file, overrides,
 // mode ("virtual") and, when kind is not empty, kind.
-nlohmann::json SummaryHeader(const Scenario& s, std::string_view kind);
+nlohmann::json SummaryHeader(const Scenario& s, std::string_view kind, std::string_view mode = "virtual");
+
+// A plain hybrid-test scenario (no `kind` of its own: building benchmark and the like).
+bool IsHybridKind(const Scenario& s);
 
 // The files of one run in o.out_dir (nothing when it is empty): signals.h5 (o.write_signals),
 // signals.csv (o.csv) and summary.json (r.summary); the paths are added to r.files, summary.json

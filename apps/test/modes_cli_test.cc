@@ -1,0 +1,248 @@
+// End-to-end tests of the run modes on the command line: realtime and lab runs give the same
+// results as a virtual run; lab-link faults (drops, a stall, a killed rig) are detected, counted
+// and handled by the policy, and nothing hangs; kill -9 of a running test leaves a journal that
+// `rths recover` turns into a readable signals.h5 holding at least (elapsed − 1 s) of samples.
+// Each test runs a few seconds of test time at most.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <thread>
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+const std::string kRths = std::string(RTHS_BINARY_DIR) + "/apps/rths";
+const std::string kScenario = std::string(RTHS_SOURCE_DIR) + "/scenarios/building_mr_benchmark.toml";
+// The benchmark on the synthetic motion (no shared/ data needed), Lehigh transfer system with its
+// seeded sensor noise, so that the lab side carries real state.
+const std::string kSets =
+    " --set excitation.source=synthetic --set setup=lehigh --set control=clipped_optimal_bang_bang";
+// Client-side runs: the overrun abort is off, so that a loaded test machine (a CI runner, ctest in
+// parallel) cannot trip the test; the abort itself is tested with a fake clock in runtime/ and
+// its safe stop in hybrid/. Overruns never change the results (catch-up steps every tick).
+const std::string kNoAbort = " --overrun-abort 0";
+
+fs::path Dir(const std::string& name) {
+  fs::path d = fs::temp_directory_path() / "rths_modes_test" / name;
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+int Exit(int rc) { return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1; }
+
+int RunCli(const std::string& args, const fs::path& dir) {
+  std::string cmd = kRths + " " + args + " --quiet --out " + dir.string() + " > " + (dir / "stdout").string() +
+                    " 2> " + (dir / "stderr").string();
+  return Exit(std::system(cmd.c_str()));
+}
+
+json Summary(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  if (!in) return json();
+  return json::parse(in);
+}
+
+std::string Slurp(const fs::path& p) {
+  std::ifstream in(p);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// A background process started through the shell; killed (SIGKILL) on destruction if still there.
+struct Background {
+  pid_t pid = -1;
+  fs::path out;
+  Background(const std::string& args, const fs::path& dir, const std::string& name) {
+    out = dir / (name + ".out");
+    std::string cmd = "exec " + kRths + " " + args + " > " + out.string() + " 2> " + (dir / (name + ".err")).string();
+    pid = fork();
+    if (pid == 0) {
+      execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+  }
+  // Waits for "listening on HOST:PORT" on stdout; returns the port (or -1 after 10 s).
+  int Port() const {
+    for (int i = 0; i < 1000; ++i) {
+      std::string s = Slurp(out);
+      auto p = s.find("listening on ");
+      if (p != std::string::npos && s.find('\n', p) != std::string::npos) {
+        auto colon = s.rfind(':', s.find('\n', p));
+        return std::stoi(s.substr(colon + 1));
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    return -1;
+  }
+  int Wait() {
+    int st = 0;
+    waitpid(pid, &st, 0);
+    pid = -1;
+    return st;
+  }
+  void Kill() {
+    if (pid > 0) {
+      kill(pid, SIGKILL);
+      Wait();
+    }
+  }
+  ~Background() { Kill(); }
+};
+
+void ExpectSamePeaks(const json& a, const json& b) {
+  ASSERT_TRUE(a.contains("peaks") && b.contains("peaks"));
+  EXPECT_EQ(a["peaks"], b["peaks"]);
+  EXPECT_EQ(a["tracking"]["J2_pct"], b["tracking"]["J2_pct"]);
+  EXPECT_EQ(a["stop"]["reason"], b["stop"]["reason"]);
+}
+
+TEST(Modes, RealtimeGivesTheVirtualResultsAndReportsItsTiming) {
+  const std::string args = "run " + kScenario + kSets + " --set duration_s=1.5";
+  auto dv = Dir("rt_virtual"), dr = Dir("rt_realtime");
+  ASSERT_EQ(RunCli(args, dv), 0) << Slurp(dv / "stderr");
+  ASSERT_EQ(RunCli(args + " --mode realtime" + kNoAbort, dr), 0) << Slurp(dr / "stderr");
+  json v = Summary(dv), r = Summary(dr);
+  EXPECT_EQ(r["mode"], "realtime");
+  // Catch-up never skips a tick and the loop does not depend on the clock: equal results, with
+  // or without overruns.
+  ExpectSamePeaks(v, r);
+  const json& rt = r["realtime"];
+  ASSERT_TRUE(rt.is_object());
+  EXPECT_GE(rt["overruns"].get<double>(), 0);
+  for (const char* fig : {"wakeup_latency_us", "period_jitter_us", "compute_us"})
+    for (const char* st : {"p50", "p99", "p999", "max"}) {
+      ASSERT_TRUE(rt[fig].contains(st)) << fig << "." << st;
+      EXPECT_GE(rt[fig][st].get<double>(), 0.0);
+    }
+  EXPECT_EQ(rt["steps"].get<long>(), 1536);
+  EXPECT_TRUE(fs::exists(dr / "signals.h5"));
+  EXPECT_FALSE(fs::exists(dr / "signals.journal"));  // removed once signals.h5 is written
+}
+
+TEST(Modes, LabModeWithAPerfectLinkGivesTheVirtualResults) {
+  auto d = Dir("lab_perfect"), dv = Dir("lab_virtual");
+  Background rig("lab --listen 127.0.0.1:0 " + kScenario + kSets + " --sessions 1", d, "rig");
+  const int port = rig.Port();
+  ASSERT_GT(port, 0) << Slurp(d / "rig.err");
+  const std::string args = "run " + kScenario + kSets + " --set duration_s=1.5";
+  ASSERT_EQ(RunCli(args, dv), 0) << Slurp(dv / "stderr");
+  ASSERT_EQ(RunCli(args + " --mode lab --lab 127.0.0.1:" + std::to_string(port) + " --link-timeout-ms 50" + kNoAbort, d), 0)
+      << Slurp(d / "stderr");
+  json v = Summary(dv), l = Summary(d);
+  EXPECT_EQ(l["mode"], "lab");
+  ExpectSamePeaks(v, l);
+  EXPECT_EQ(l["lab"]["datagrams_lost"], 0);
+  EXPECT_EQ(l["lab"]["replies_filled"], 0);
+  EXPECT_EQ(Exit(rig.Wait()), 0);
+  EXPECT_NE(Slurp(d / "rig.err").find("1536 steps"), std::string::npos) << Slurp(d / "rig.err");
+}
+
+TEST(Modes, LinkDropsAreCountedAndFilledByThePolicy) {
+  auto d = Dir("lab_drops");
+  Background rig("lab --listen 127.0.0.1:0 " + kScenario + kSets + " --sessions 1 --faults drop=0.01,dup=0.01,reorder=0.01,seed=7", d, "rig");
+  const int port = rig.Port();
+  ASSERT_GT(port, 0) << Slurp(d / "rig.err");
+  const int rc = RunCli("run " + kScenario + kSets + " --set duration_s=1.5 --mode lab --lab 127.0.0.1:" +
+                         std::to_string(port) + " --link-max-missing 5" + kNoAbort,
+                     d);
+  json l = Summary(d);
+  ASSERT_TRUE(l.contains("lab")) << Slurp(d / "stderr");
+  EXPECT_EQ(rc, 0) << l["stop"].dump();
+  // ~1 % of 1536 replies dropped by the rig: each one a lost datagram filled by "hold".
+  EXPECT_GT(l["lab"]["datagrams_lost"].get<int>(), 3);
+  EXPECT_LT(l["lab"]["datagrams_lost"].get<int>(), 60);
+  EXPECT_EQ(l["lab"]["replies_filled"], l["lab"]["replies_missing"]);
+  EXPECT_GT(l["lab"]["datagrams_duplicated"].get<int>() + l["lab"]["datagrams_reordered"].get<int>() +
+                l["lab"]["datagrams_late"].get<int>(),
+            0);
+}
+
+TEST(Modes, ALinkStallLongerThanThePolicyTripsWithTheReasonRecorded) {
+  auto d = Dir("lab_stall");
+  Background rig("lab --listen 127.0.0.1:0 " + kScenario + kSets + " --sessions 1 --faults stall_at=0.5,stall=0.05", d, "rig");
+  const int port = rig.Port();
+  ASSERT_GT(port, 0) << Slurp(d / "rig.err");
+  const int rc = RunCli("run " + kScenario + kSets + " --set duration_s=1.5 --mode lab --lab 127.0.0.1:" +
+                         std::to_string(port) + " --link-max-missing 5" + kNoAbort,
+                     d);
+  EXPECT_EQ(rc, 3) << Slurp(d / "stderr");
+  json l = Summary(d);
+  EXPECT_EQ(l["stop"]["reason"], "failsafe:link");
+  EXPECT_NEAR(l["stop"]["time_s"].get<double>(), 0.5 + 6.0 / 1024, 3.0 / 1024);
+  EXPECT_EQ(l["lab"]["max_consecutive_missing"].get<int>(), 6);
+  EXPECT_TRUE(fs::exists(d / "signals.h5"));
+}
+
+TEST(Modes, AKilledRigEndsTheTestOnTheLinkPolicyWithoutHanging) {
+  auto d = Dir("lab_killed");
+  Background rig("lab --listen 127.0.0.1:0 " + kScenario + kSets + " --sessions 1", d, "rig");
+  const int port = rig.Port();
+  ASSERT_GT(port, 0) << Slurp(d / "rig.err");
+  Background test("run " + kScenario + kSets + " --set duration_s=20 --quiet --mode lab --lab 127.0.0.1:" +
+                      std::to_string(port) + kNoAbort + " --out " + d.string(),
+                  d, "test");
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  rig.Kill();
+  auto t0 = std::chrono::steady_clock::now();
+  const int st = test.Wait();
+  const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(Exit(st), 3) << Slurp(d / "test.err");
+  EXPECT_LT(waited, 5.0);  // a bound against a hang, not a speed figure
+  json l = Summary(d);
+  EXPECT_EQ(l["stop"]["reason"], "failsafe:link");
+  EXPECT_GT(l["stop"]["time_s"].get<double>(), 0.3);
+}
+
+TEST(Modes, KillNineLeavesAJournalThatRecoverTurnsIntoHdf5) {
+  auto d = Dir("kill9");
+  Background test("run " + kScenario + kSets + " --set duration_s=30 --quiet --mode realtime" + kNoAbort + " --out " + d.string(), d, "test");
+  auto t0 = std::chrono::steady_clock::now();
+  // Wait for the journal to appear (the test has started), then let it run about 2.5 s.
+  for (int i = 0; i < 500 && !fs::exists(d / "signals.journal"); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(fs::exists(d / "signals.journal")) << Slurp(d / "test.err");
+  auto started = std::chrono::steady_clock::now();
+  std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+  test.Kill();
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+  (void)t0;
+  auto dr = Dir("kill9_recover");
+  std::string cmd = kRths + " recover " + d.string() + " --out " + (dr / "signals.h5").string() + " > " +
+                    (dr / "stdout").string() + " 2>&1";
+  ASSERT_EQ(Exit(std::system(cmd.c_str())), 0) << Slurp(dr / "stdout");
+  // The recovered file opens (h5dump) and holds at least (elapsed − 1 s) of samples at 1024 Hz.
+  std::string out = Slurp(dr / "stdout");
+  auto p = out.find("recovered ");
+  ASSERT_NE(p, std::string::npos) << out;
+  const long samples = std::stol(out.substr(p + 10));
+  EXPECT_GE(samples, static_cast<long>((elapsed - 1.0) * 1024)) << out;
+  EXPECT_NE(out.find("did not end cleanly"), std::string::npos) << out;
+  std::string h5 = "h5dump -H " + (dr / "signals.h5").string() + " > " + (dr / "dump").string() + " 2>&1";
+  ASSERT_EQ(Exit(std::system(h5.c_str())), 0) << Slurp(dr / "dump");
+  EXPECT_NE(Slurp(dr / "dump").find("\"xm\""), std::string::npos);
+}
+
+TEST(Modes, BadModeInputIsRejectedWithAClearError) {
+  auto d = Dir("bad");
+  EXPECT_EQ(RunCli("run " + kScenario + kSets + " --mode warp", d), 2);
+  EXPECT_NE(Slurp(d / "stderr").find("warp"), std::string::npos);
+  EXPECT_EQ(RunCli("run " + kScenario + kSets + " --mode lab", d), 2);
+  EXPECT_NE(Slurp(d / "stderr").find("--lab HOST:PORT"), std::string::npos) << Slurp(d / "stderr");
+  // No rig there: the handshake times out with a message naming the address.
+  EXPECT_NE(RunCli("run " + kScenario + kSets + " --mode lab --lab 127.0.0.1:9", d), 0);
+  EXPECT_NE(Slurp(d / "stderr").find("127.0.0.1:9"), std::string::npos) << Slurp(d / "stderr");
+  // A non-loopback rig address needs --allow-remote.
+  EXPECT_NE(RunCli("run " + kScenario + kSets + " --mode lab --lab 192.0.2.1:5000", d), 0);
+  EXPECT_NE(Slurp(d / "stderr").find("allow-remote"), std::string::npos) << Slurp(d / "stderr");
+}
+
+}  // namespace

@@ -1,0 +1,260 @@
+#include "rths/scenario/modes.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <thread>
+
+#include "rths/core/error.h"
+#include "rths/lablink/simapp.h"
+#include "rths/runtime/executive.h"
+#include "rths/runtime/journal.h"
+#include "rths/scenario/build.h"
+#include "rths/scenario/run.h"
+
+namespace rths::scenario {
+
+namespace fs = std::filesystem;
+
+lablink::Layout HybridLabLayout(double rate_hz) {
+  lablink::Layout l;
+  l.rate_hz = rate_hz;
+  for (auto c : hybrid::kLabCommandChannels) l.command.emplace_back(c);
+  for (auto c : hybrid::kLabFeedbackChannels) l.feedback.emplace_back(c);
+  return l;
+}
+
+RemoteLab::RemoteLab(const std::string& endpoint, double rate_hz, const lablink::ClientOptions& options,
+                     bool allow_remote)
+    : client_(lablink::ParseEndpoint(endpoint), HybridLabLayout(rate_hz), options, allow_remote) {}
+
+hybrid::LabStatus RemoteLab::Exchange(Tick k, const hybrid::LabCommand& cmd, hybrid::LabFeedback& fb) noexcept {
+  std::array<double, 4> c{};
+  std::array<double, 6> f{};
+  hybrid::ToArray(cmd, c);
+  const lablink::Reply r = client_.Exchange(static_cast<std::uint64_t>(k), c, f);
+  fb = hybrid::FeedbackFromArray(f);
+  switch (r) {
+    case lablink::Reply::kOk: return hybrid::LabStatus::kOk;
+    case lablink::Reply::kFilled: return hybrid::LabStatus::kFilled;
+    case lablink::Reply::kTrip: return hybrid::LabStatus::kLost;
+  }
+  return hybrid::LabStatus::kLost;
+}
+
+nlohmann::json LabJson(const lablink::LinkStats& s, const std::string& endpoint) {
+  return {{"endpoint", endpoint},
+          {"datagrams_sent", s.sent},
+          {"datagrams_received", s.received},
+          {"datagrams_lost", s.lost},
+          {"datagrams_late", s.late},
+          {"datagrams_duplicated", s.duplicated},
+          {"datagrams_reordered", s.reordered},
+          {"datagrams_corrupt", s.corrupt},
+          {"datagrams_foreign", s.foreign},
+          {"replies_missing", s.missing},
+          {"replies_filled", s.filled},
+          {"max_consecutive_missing", s.max_consecutive_missing},
+          {"round_trip_us",
+           {{"count", s.rtt.count()},
+            {"mean", s.rtt.mean_us()},
+            {"p50", s.rtt.Percentile_us(0.5)},
+            {"p99", s.rtt.Percentile_us(0.99)},
+            {"p999", s.rtt.Percentile_us(0.999)},
+            {"max", s.rtt.max_us()}}}};
+}
+
+// ---------------------------------------------------------------------------------------------
+// StepLoop
+
+struct StepLoop::Journal {
+  std::unique_ptr<runtime::JournalWriter> writer;
+};
+
+StepLoop::StepLoop(const RunOptions& o, const Scenario& s, double rate_hz, Recording& rec)
+    : o_(o), rate_hz_(rate_hz), rec_(rec) {
+  if (o.mode == "virtual" || o.out_dir.empty() || !o.write_signals) return;
+  std::error_code ec;
+  fs::create_directories(o.out_dir, ec);
+  if (ec) throw std::runtime_error(fmt::format("{}: cannot create the output directory: {}", o.out_dir, ec.message()));
+  journal_path_ = (fs::path(o.out_dir) / "signals.journal").string();
+  runtime::SignalFileInfo info{s.name, rate_hz, {{"mode", o.mode}, {"scenario_file", s.path}}};
+  runtime::JournalOptions jo;
+  jo.flush_interval_s = o.journal_flush_s;
+  // At least 2 s of rows of slack for the writer thread.
+  std::size_t rows = 1024;
+  while (rows < static_cast<std::size_t>(2.0 * rate_hz) && rows < (1u << 22)) rows <<= 1;
+  jo.ring_rows = rows;
+  journal_ = std::make_unique<Journal>();
+  journal_->writer = std::make_unique<runtime::JournalWriter>(journal_path_, rec, info, jo);
+  // The samples recorded before the loop starts (the initial state) go in first.
+  std::vector<double> row(rec.channel_count());
+  for (std::size_t k = 0; k < rec.size(); ++k) {
+    for (std::size_t c = 0; c < row.size(); ++c) row[c] = rec.data(static_cast<int>(c))[k];
+    journal_->writer->Push(row);
+  }
+  rec.AttachSink(journal_->writer.get());
+}
+
+StepLoop::~StepLoop() {
+  rec_.AttachSink(nullptr);
+}
+
+nlohmann::json StepLoop::Run(const std::function<bool()>& step, const std::function<void(const char*)>& trip,
+                             std::uint64_t max_steps, std::uint64_t progress_steps) {
+  if (o_.mode == "virtual") {
+    std::uint64_t k = 0;
+    const std::uint64_t every = std::max<std::uint64_t>(1, progress_steps / 100);
+    while (step()) {
+      if (o_.progress && ++k % every == 0) o_.progress(std::min(1.0, static_cast<double>(k) / progress_steps));
+    }
+    if (o_.progress) o_.progress(1.0);
+    return nullptr;
+  }
+  runtime::RealtimeOptions ro;
+  ro.rate_hz = rate_hz_;
+  ro.priority = o_.rt_priority;
+  ro.cpu = o_.rt_cpu;
+  ro.abort_after_overruns = o_.abort_after_overruns;
+  std::vector<std::string> warnings;
+  ro.on_warning = [&](std::string w) {
+    if (o_.message) o_.message("realtime: " + w);
+  };
+  // Progress and a signal stop are watched from a monitor thread: the step thread does no I/O.
+  std::atomic<std::uint64_t> done{0};
+  std::atomic<bool> finished{false};
+  auto counted = [&]() {
+    const bool more = step();
+    done.store(done.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+    return more;
+  };
+  std::thread monitor([&] {
+    while (!finished.load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      if (o_.progress && progress_steps > 0)
+        o_.progress(std::min(1.0, static_cast<double>(done.load(std::memory_order_relaxed)) / progress_steps));
+    }
+  });
+  runtime::RealtimeExecutive ex(ro);
+  runtime::RealtimeReport rep;
+  try {
+    rep = ex.Run(counted, max_steps);
+    if (rep.aborted_on_overruns) {
+      // The failsafe's safe stop, paced like the rest of the test, without the overrun abort.
+      trip("failsafe:overrun");
+      runtime::RealtimeOptions ramp = ro;
+      ramp.abort_after_overruns = 0;
+      runtime::RealtimeExecutive ex2(ramp);
+      ex2.Run(counted, max_steps);
+    }
+  } catch (...) {
+    finished = true;
+    monitor.join();
+    throw;
+  }
+  finished = true;
+  monitor.join();
+  if (o_.progress) o_.progress(1.0);
+  nlohmann::json j = rep.ToJson();
+  j["overrun_abort_after"] = o_.abort_after_overruns;
+  return j;
+}
+
+void StepLoop::FinishJournal(const std::string& stop_reason, bool h5_written) {
+  rec_.AttachSink(nullptr);
+  if (!journal_) return;
+  journal_->writer->AppendEvent("stop_reason", stop_reason);
+  journal_->writer->Close();
+  const auto overflows = journal_->writer->ring_overflows();
+  journal_.reset();
+  if (h5_written && overflows == 0) {
+    std::error_code ec;
+    fs::remove(journal_path_, ec);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The rig side.
+
+namespace {
+
+class EmulatedRigHandler final : public lablink::RigHandler {
+ public:
+  explicit EmulatedRigHandler(BuiltTest b)
+      : b_(std::move(b)),
+        lab_(b_.parts.time.dt(), b_.parts.damper_substeps, b_.parts.actuator.get(), b_.parts.damper.get(),
+             b_.parts.lvdt.get(), b_.parts.load_cell.get()) {
+    lab_.Reset();
+  }
+  void Step(std::uint64_t tick, std::span<const double> cmd, std::span<double> fb) override {
+    hybrid::LabFeedback f;
+    lab_.Exchange(static_cast<Tick>(tick), hybrid::CommandFromArray(cmd.first<4>()), f);
+    hybrid::ToArray(f, fb.first<6>());
+  }
+
+ private:
+  BuiltTest b_;
+  hybrid::EmulatedLab lab_;
+};
+
+}  // namespace
+
+int ServeLab(const Scenario& s, const LabServeOptions& o, const std::atomic<bool>* stop) {
+  if (!IsHybridKind(s))
+    throw ConfigError::At(s.path, "kind", fmt::format("\"{}\"", s.root["kind"].value_or(std::string())),
+                          "`rths lab` serves the rig of a hybrid-test scenario (one without a kind)");
+  // Validate the scenario (and report its errors) before listening.
+  { BuiltTest probe = BuildTest(s); }
+  lablink::LabServer server(lablink::ParseEndpoint(o.listen), o.allow_remote);
+  if (o.on_listening) o.on_listening(server.port());
+  for (int n = 0; o.sessions <= 0 || n < o.sessions; ++n) {
+    if (stop && stop->load()) break;
+    double rate = 0;
+    auto make = [&](const lablink::Layout& layout) -> std::unique_ptr<lablink::RigHandler> {
+      BuiltTest b = BuildTest(s);  // a fresh rig (at rest, sensors reseeded) per session
+      const lablink::Layout mine = HybridLabLayout(b.info.rate_hz);
+      std::string diff = lablink::DescribeLayoutDifference(mine, layout);
+      if (!diff.empty()) throw std::runtime_error(fmt::format("{}: {}", s.path, diff));
+      rate = b.info.rate_hz;
+      return std::make_unique<EmulatedRigHandler>(std::move(b));
+    };
+    lablink::LinkStats st = server.Serve(make, o.faults, o.idle_timeout_s, stop);
+    if (o.log)
+      o.log(fmt::format("rths lab: session {} ended ({}): {} steps at {} Hz, {} commands received, {} never commanded, "
+                        "{} duplicated, {} reordered, {} corrupt; injected {} drops, {} duplicates, {} reorders, {} stalls",
+                        n + 1, lablink::SessionEndName(st.end), st.steps, rate, st.received, st.lost, st.duplicated,
+                        st.reordered, st.corrupt, st.injected_drops, st.injected_duplicates, st.injected_reorders,
+                        st.injected_stalls));
+    if (st.end == lablink::SessionEnd::kStopped) break;
+    if (st.end == lablink::SessionEnd::kIdleTimeout && st.steps == 0 && o.sessions > 0) break;
+  }
+  return 0;
+}
+
+int ServeSimApp(const Scenario& s, const LabServeOptions& o, double timeout_s, const std::atomic<bool>* stop) {
+  if (!IsHybridKind(s))
+    throw ConfigError::At(s.path, "kind", fmt::format("\"{}\"", s.root["kind"].value_or(std::string())),
+                          "`rths lab --simapp` serves the damper of a hybrid-test scenario (one without a kind)");
+  BuiltTest b = BuildTest(s);
+  if (!b.parts.damper) throw ConfigError::At(s.path, "damper", "", "the scenario has no damper to serve");
+  lablink::SimAppServer server(lablink::ParseEndpoint(o.listen), o.allow_remote);
+  if (o.on_listening) o.on_listening(server.port());
+  lablink::DamperSpecimenOptions so;
+  so.step_s = b.parts.time.dt();
+  for (int n = 0; o.sessions <= 0 || n < o.sessions; ++n) {
+    if (stop && stop->load()) break;
+    b.parts.damper->Reset();
+    lablink::DamperSpecimen spec(*b.parts.damper, so);
+    try {
+      long steps = server.Serve(spec, timeout_s);
+      if (o.log) o.log(fmt::format("rths lab --simapp: client {} done: {} trial steps", n + 1, steps));
+    } catch (const std::runtime_error& e) {
+      if (o.log) o.log(fmt::format("rths lab --simapp: client {}: {}", n + 1, e.what()));
+    }
+  }
+  return 0;
+}
+
+}  // namespace rths::scenario

@@ -1,0 +1,96 @@
+// rths scenario: the three ways one test definition runs — virtual (as fast as possible),
+// realtime (paced by the clock on the real-time executive) and lab (paced, with the lab side in
+// an `rths lab` process over the lab link) — and the rig side of the link (`rths lab`).
+//
+// In realtime and lab modes the step thread also pushes every recorded sample into a lock-free
+// ring that a writer thread drains into `signals.journal` in the output directory (flushed at
+// least every `journal_flush_s`), so a killed run leaves a recording that `rths recover` turns
+// into signals.h5. A run that ends (completed, tripped, link lost, interrupted) writes
+// signals.h5 as usual and removes the journal.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+
+#include "rths/core/recording.h"
+#include "rths/hybrid/lab_side.h"
+#include "rths/lablink/udp_link.h"
+#include "rths/runtime/signal_files.h"
+
+namespace rths::scenario {
+
+struct Scenario;
+struct RunOptions;
+
+// The link layout of the hybrid loop's lab side (hybrid::kLabCommandChannels / kLabFeedbackChannels).
+lablink::Layout HybridLabLayout(double rate_hz);
+
+// The lab side over the lab link: each Exchange sends the command and waits for the rig's
+// feedback until the step deadline (lablink::LabClient); a missing reply is filled by the
+// link's policy (LabStatus::kFilled) until the policy gives up (kLost).
+class RemoteLab final : public hybrid::LabSide {
+ public:
+  RemoteLab(const std::string& endpoint, double rate_hz, const lablink::ClientOptions& options, bool allow_remote);
+  void Reset() override {}
+  hybrid::LabStatus Exchange(Tick k, const hybrid::LabCommand& cmd, hybrid::LabFeedback& fb) noexcept override;
+  const lablink::LabClient& client() const { return client_; }
+  void Close() noexcept { client_.Close(); }
+
+ private:
+  lablink::LabClient client_;
+};
+
+// summary.json "lab" block of a lab-mode run.
+nlohmann::json LabJson(const lablink::LinkStats& s, const std::string& endpoint);
+
+// Steps a test to its end in the mode of `o` ("virtual": as fast as possible; "realtime" and
+// "lab": on the real-time executive at rate_hz, with the journal when o.out_dir is set).
+//   step():  one loop step, false when the test has stopped;
+//   trip(r): asks the test for a failsafe trip with reason r (the executive's overrun abort);
+//   tick():  the test's current tick (for progress; read from the calling thread).
+// Returns the summary's "realtime" block (null in virtual mode). The journal, if any, is left
+// on disk until FinishJournal.
+class StepLoop {
+ public:
+  StepLoop(const RunOptions& o, const Scenario& s, double rate_hz, Recording& rec);
+  ~StepLoop();
+  nlohmann::json Run(const std::function<bool()>& step, const std::function<void(const char*)>& trip,
+                     std::uint64_t max_steps, std::uint64_t progress_steps);
+  // After the run: records the stop in the journal, closes it, and removes it once signals.h5
+  // has been written (call with the written flag).
+  void FinishJournal(const std::string& stop_reason, bool h5_written);
+  const std::string& journal_path() const { return journal_path_; }
+
+ private:
+  const RunOptions& o_;
+  double rate_hz_;
+  Recording& rec_;
+  std::string journal_path_;
+  struct Journal;
+  std::unique_ptr<Journal> journal_;
+};
+
+// `rths lab`: serves the emulated rig of a hybrid scenario (its actuator, specimen and sensors)
+// over the lab link, one session after another (sessions <= 0: until *stop). Prints one line
+// per session through `log`. Returns 0, or 2 when the scenario is not a hybrid one.
+struct LabServeOptions {
+  std::string listen = "127.0.0.1:0";
+  bool allow_remote = false;
+  lablink::FaultInjection faults;
+  double idle_timeout_s = 5.0;
+  int sessions = 0;
+  std::function<void(const std::string&)> log;
+  std::function<void(int port)> on_listening;  // called once bound (the port, useful with :0)
+};
+int ServeLab(const Scenario& s, const LabServeOptions& o, const std::atomic<bool>* stop);
+
+// `rths lab --simapp`: serves the scenario's damper as a 1-DOF OpenFresco/OpenSees SimApp
+// specimen over TCP (lablink/simapp.h), one client after another.
+int ServeSimApp(const Scenario& s, const LabServeOptions& o, double timeout_s, const std::atomic<bool>* stop);
+
+}  // namespace rths::scenario
