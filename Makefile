@@ -39,7 +39,7 @@ bench: build
 fuzz: deps
 	@command -v clang++ >/dev/null || (echo "make fuzz needs clang (apt-get install clang)"; exit 1)
 	@cmake -S . -B $(FUZZ_BUILD) -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ \
-	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRTHS_FUZZ=ON -DRTHS_BUILD_TESTS=OFF -DRTHS_BUILD_BENCH=OFF \
+	  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DRTHS_FUZZ=ON -DRTHS_BUILD_BENCH=OFF \
 	  > $(FUZZ_BUILD).configure.log 2>&1 || (cat $(FUZZ_BUILD).configure.log; exit 1)
 	@cmake --build $(FUZZ_BUILD) -j $(JOBS) --target wire_decode_fuzz scenario_fuzz
 	@scripts/fuzz $(FUZZ_BUILD) $(FUZZ_SECONDS)

@@ -9,6 +9,7 @@
 //                           get force (10, reply), commit (5), over TCP on loopback.
 #include <arpa/inet.h>
 #include <benchmark/benchmark.h>
+#include <fmt/format.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -37,8 +38,8 @@ void BM_LabLinkRoundTrip(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   Layout layout{4096.0, {}, {}};
   for (int i = 0; i < n; ++i) {
-    layout.command.push_back("c" + std::to_string(i));
-    layout.feedback.push_back("f" + std::to_string(i));
+    layout.command.push_back(fmt::format("c{}", i));
+    layout.feedback.push_back(fmt::format("f{}", i));
   }
   LabServer server({"127.0.0.1", 0});
   std::atomic<bool> stop{false};
