@@ -125,8 +125,17 @@ TEST(Modes, RealtimeGivesTheVirtualResultsAndReportsItsTiming) {
       EXPECT_GE(rt[fig][st].get<double>(), 0.0);
     }
   EXPECT_EQ(rt["steps"].get<long>(), 1536);
+  EXPECT_EQ(r["recording"]["journal_ring_overflows"], 0);
   EXPECT_TRUE(fs::exists(dr / "signals.h5"));
   EXPECT_FALSE(fs::exists(dr / "signals.journal"));  // removed once signals.h5 is written
+  // The per-step figures are in signals.h5 too: /realtime/<figure>, one sample per step.
+  std::string cmd = "h5dump -H " + (dr / "signals.h5").string() + " > " + (dr / "dump").string() + " 2>&1";
+  ASSERT_EQ(Exit(std::system(cmd.c_str())), 0);
+  const std::string dump = Slurp(dr / "dump");
+  for (const char* ch : {"rt_wakeup_latency_us", "rt_compute_us", "rt_period_jitter_us"})
+    EXPECT_NE(dump.find(std::string("DATASET \"") + ch + "\""), std::string::npos) << ch;
+  EXPECT_NE(dump.find("GROUP \"realtime\""), std::string::npos);
+  EXPECT_NE(dump.find("( 1536 )"), std::string::npos);
 }
 
 TEST(Modes, LabModeWithAPerfectLinkGivesTheVirtualResults) {

@@ -35,6 +35,36 @@ void WriteDoubleAttribute(hid_t obj, const char* name, double value) {
   Check(st, std::string("cannot write attribute ") + name);
 }
 
+// One group of 1-D float64 datasets, one per channel, with `unit` and `description`.
+void WriteGroup(hid_t file, const std::string& path, const std::string& name, const Recording& rec) {
+  hid_t group = H5Gcreate2(file, name.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (group < 0) throw std::runtime_error(fmt::format("{}: cannot create /{}", path, name));
+  const hsize_t n = rec.size();
+  for (std::size_t c = 0; c < rec.channel_count(); ++c) {
+    const int ch = static_cast<int>(c);
+    hid_t space = H5Screate_simple(1, &n, nullptr);
+    // Contiguous and uncompressed: deflate cost 20× the whole computation of a benchmark run
+    // (bench/peer_c_loop_bench, BM_Hdf5Layout) for a 20 % smaller file.
+    hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    hid_t ds = H5Dcreate2(group, rec.name(ch).c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
+                          dcpl, H5P_DEFAULT);
+    herr_t st = ds < 0 ? -1
+                       : (n ? H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
+                                       rec.data(ch).data())
+                            : 0);
+    if (ds >= 0) {
+      WriteStringAttribute(ds, "unit", rec.unit(ch));
+      WriteStringAttribute(ds, "description", rec.description(ch));
+      H5Dclose(ds);
+    }
+    H5Pclose(dcpl);
+    H5Sclose(space);
+    if (st < 0) H5Gclose(group);
+    Check(st, fmt::format("{}: cannot write dataset /{}/{}", path, name, rec.name(ch)));
+  }
+  H5Gclose(group);
+}
+
 }  // namespace
 
 void WriteSignalsHdf5(const std::string& path, const Recording& rec, const SignalFileInfo& info) {
@@ -46,31 +76,9 @@ void WriteSignalsHdf5(const std::string& path, const Recording& rec, const Signa
     WriteDoubleAttribute(file, "rate_hz", info.rate_hz);
     WriteStringAttribute(file, "rths_version", RTHS_VERSION);
     for (const auto& [k, v] : info.attributes) WriteStringAttribute(file, k.c_str(), v);
-    hid_t group = H5Gcreate2(file, "signals", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
-    if (group < 0) throw std::runtime_error(fmt::format("{}: cannot create /signals", path));
-    const hsize_t n = rec.size();
-    for (std::size_t c = 0; c < rec.channel_count(); ++c) {
-      const int ch = static_cast<int>(c);
-      hid_t space = H5Screate_simple(1, &n, nullptr);
-      // Contiguous and uncompressed: deflate cost 20× the whole computation of a benchmark run
-      // (bench/peer_c_loop_bench, BM_Hdf5Layout) for a 20 % smaller file.
-      hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
-      hid_t ds = H5Dcreate2(group, rec.name(ch).c_str(), H5T_NATIVE_DOUBLE, space, H5P_DEFAULT,
-                            dcpl, H5P_DEFAULT);
-      herr_t st = ds < 0 ? -1
-                         : (n ? H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT,
-                                         rec.data(ch).data())
-                              : 0);
-      if (ds >= 0) {
-        WriteStringAttribute(ds, "unit", rec.unit(ch));
-        WriteStringAttribute(ds, "description", rec.description(ch));
-        H5Dclose(ds);
-      }
-      H5Pclose(dcpl);
-      H5Sclose(space);
-      Check(st, fmt::format("{}: cannot write dataset /signals/{}", path, rec.name(ch)));
-    }
-    H5Gclose(group);
+    WriteGroup(file, path, "signals", rec);
+    for (const auto& [name, r] : info.groups)
+      if (r) WriteGroup(file, path, name, *r);
   } catch (...) {
     H5Fclose(file);
     throw;

@@ -4,7 +4,9 @@
 //   root attributes: scenario (string), rate_hz (double), rths_version (string), plus any extra
 //                    string attributes given;
 //   /signals/<channel>: 1-D float64 dataset, one per channel, with string attributes `unit` and
-//                    `description`; all channels have the same length.
+//                    `description`; all channels have the same length;
+//   /<group>/<channel>: further recordings in the same layout (e.g. /realtime/: the real-time
+//                    executive's per-step figures, one sample per step), when given.
 #pragma once
 
 #include <map>
@@ -18,6 +20,8 @@ struct SignalFileInfo {
   std::string scenario;
   double rate_hz = 0;
   std::map<std::string, std::string> attributes;
+  // Further groups: name → recording (not owned; must outlive the write).
+  std::map<std::string, const Recording*> groups;
 };
 
 // Throws std::runtime_error naming the path when the file cannot be written.

@@ -139,8 +139,25 @@ nlohmann::json StepLoop::Run(const std::function<bool()>& step, const std::funct
   });
   runtime::RealtimeExecutive ex(ro);
   runtime::RealtimeReport rep;
+  // The per-step figures of one executive run appended to timing_.
+  auto keep = [&](const runtime::RealtimeExecutive& e) {
+    if (!timing_.channel_count()) {
+      timing_.Add("rt_wakeup_latency_us", "us", "wake-up latency of the step: actual wake - deadline");
+      timing_.Add("rt_compute_us", "us", "compute time of the step (step end - wake)");
+      timing_.Add("rt_period_jitter_us", "us", "|actual period - nominal period| before the step");
+      timing_.Reserve(max_steps + 1);
+    }
+    auto w = e.wakeup_latency_us(), c = e.compute_us(), j = e.period_jitter_us();
+    for (std::size_t k = 0; k < w.size(); ++k) {
+      timing_.Set(0, w[k]);
+      timing_.Set(1, c[k]);
+      timing_.Set(2, j[k]);
+      timing_.Commit();
+    }
+  };
   try {
     rep = ex.Run(counted, max_steps);
+    keep(ex);
     if (rep.aborted_on_overruns) {
       // The failsafe's safe stop, paced like the rest of the test, without the overrun abort.
       trip("failsafe:overrun");
@@ -148,6 +165,7 @@ nlohmann::json StepLoop::Run(const std::function<bool()>& step, const std::funct
       ramp.abort_after_overruns = 0;
       runtime::RealtimeExecutive ex2(ramp);
       ex2.Run(counted, max_steps);
+      keep(ex2);
     }
   } catch (...) {
     finished = true;
@@ -160,6 +178,10 @@ nlohmann::json StepLoop::Run(const std::function<bool()>& step, const std::funct
   nlohmann::json j = rep.ToJson();
   j["overrun_abort_after"] = o_.abort_after_overruns;
   return j;
+}
+
+std::uint64_t StepLoop::journal_overflows() const {
+  return journal_ ? journal_->writer->ring_overflows() : 0;
 }
 
 void StepLoop::FinishJournal(const std::string& stop_reason, bool h5_written) {

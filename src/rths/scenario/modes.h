@@ -65,12 +65,19 @@ class StepLoop {
   // has been written (call with the written flag).
   void FinishJournal(const std::string& stop_reason, bool h5_written);
   const std::string& journal_path() const { return journal_path_; }
+  // Rows the journal's ring had to drop (0 without a journal); read before FinishJournal.
+  std::uint64_t journal_overflows() const;
+  // After a realtime/lab Run: the executive's per-step figures, one sample per step
+  // (rt_wakeup_latency_us, rt_compute_us, rt_period_jitter_us), for signals.h5's /realtime
+  // group; null in virtual mode.
+  const Recording* timing() const { return timing_.channel_count() ? &timing_ : nullptr; }
 
  private:
   const RunOptions& o_;
   double rate_hz_;
   Recording& rec_;
   std::string journal_path_;
+  Recording timing_;
   struct Journal;
   std::unique_ptr<Journal> journal_;
 };

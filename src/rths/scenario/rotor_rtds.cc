@@ -588,9 +588,10 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
   j["recording"] = {{"samples", rec.size()}, {"overflows", rec.overflows()}};
   res.exit_code = stop.reason == "completed" ? 0 : 3;
 
-  WriteRunFiles(o, rec,
-                {s.name, c.rate_hz, {{"kind", "rotor_rtds"}, {"mode", o.mode}, {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}},
-                res);
+  if (!loop.journal_path().empty()) j["recording"]["journal_ring_overflows"] = loop.journal_overflows();
+  runtime::SignalFileInfo sfi{s.name, c.rate_hz, {{"kind", "rotor_rtds"}, {"mode", o.mode}, {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}};
+  if (loop.timing()) sfi.groups["realtime"] = loop.timing();
+  WriteRunFiles(o, rec, sfi, res);
   loop.FinishJournal(std::string(stop.reason), o.write_signals && !o.out_dir.empty());
   if (!o.out_dir.empty() && c.scan_enabled) {
     std::string csv = (fs::path(o.out_dir) / "scan.csv").string();

@@ -169,11 +169,12 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
   if (remote) j["lab"] = LabJson(remote->client().stats(), o.lab);
   r.exit_code = stop.reason == "completed" ? 0 : 3;
 
-  WriteRunFiles(o, test.recording(),
-                {s.name, info.rate_hz,
-                 {{"control", info.control}, {"setup", info.setup}, {"mode", o.mode},
-                  {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}},
-                r);
+  if (!loop.journal_path().empty()) j["recording"]["journal_ring_overflows"] = loop.journal_overflows();
+  runtime::SignalFileInfo sfi{s.name, info.rate_hz,
+                              {{"control", info.control}, {"setup", info.setup}, {"mode", o.mode},
+                               {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}};
+  if (loop.timing()) sfi.groups["realtime"] = loop.timing();
+  WriteRunFiles(o, test.recording(), sfi, r);
   loop.FinishJournal(std::string(stop.reason), o.write_signals && !o.out_dir.empty());
   return r;
 }
