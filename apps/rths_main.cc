@@ -62,9 +62,11 @@ int CmdRun(const std::string& path, const std::vector<std::string>& sets, std::s
 }
 
 int CmdLab(const std::string& path, const std::vector<std::string>& sets, const std::string& listen,
-           const std::string& simapp, const std::string& faults, bool allow_remote, int sessions, double idle_s) {
+           const std::string& simapp, const std::string& faults, bool allow_remote, int sessions, double idle_s,
+           int rt_priority) {
   auto s = rths::scenario::LoadScenario(path, sets);
   rths::scenario::LabServeOptions o;
+  o.rt_priority = rt_priority;
   o.listen = simapp.empty() ? listen : simapp;
   o.allow_remote = allow_remote;
   o.sessions = sessions;
@@ -145,6 +147,7 @@ int main(int argc, char** argv) {
   bool lab_allow_remote = false;
   int lab_sessions = 0;
   double lab_idle = 5.0;
+  int lab_priority = 80;
   auto* lab = app.add_subcommand("lab", "Run the emulated rig (actuator, specimen, sensors) of a scenario as its own process, serving the lab link (UDP) or the OpenFresco SimApp protocol (TCP)");
   lab->add_option("scenario", path, "Scenario file (.toml)")->required();
   lab->add_option("--set", sets, "Override a scenario key: key=value (TOML value); repeatable");
@@ -153,6 +156,7 @@ int main(int argc, char** argv) {
   lab->add_option("--faults", lab_faults, "Inject link faults into the replies: drop=P,dup=P,reorder=P,stall_at=S,stall=S,seed=N");
   lab->add_flag("--allow-remote", lab_allow_remote, "Allow binding a non-loopback address");
   lab->add_option("--sessions", lab_sessions, "Serve this many sessions, then exit (default: until interrupted)")->check(CLI::Range(0, 1000000));
+  lab->add_option("--rt-priority", lab_priority, "SCHED_FIFO priority of the serving thread (0: do not ask; default 80)")->check(CLI::Range(0, 99));
   lab->add_option("--idle-timeout", lab_idle, "Seconds without a datagram that end a session (default 5)")->check(CLI::Range(0.01, 86400.0));
 
   std::string recover_in, recover_out;
@@ -208,7 +212,7 @@ int main(int argc, char** argv) {
     if (*lab) {
       if (lab_listen.empty() == lab_simapp.empty())
         throw rths::ConfigError("rths lab needs exactly one of --listen HOST:PORT (lab link) or --simapp HOST:PORT (SimApp)");
-      return CmdLab(path, sets, lab_listen, lab_simapp, lab_faults, lab_allow_remote, lab_sessions, lab_idle);
+      return CmdLab(path, sets, lab_listen, lab_simapp, lab_faults, lab_allow_remote, lab_sessions, lab_idle, lab_priority);
     }
     if (*recover) return CmdRecover(recover_in, recover_out);
     if (*table) return rths::apps::CmdTable(path, varies, sets, out, signals, quiet, &g_stop);

@@ -2,8 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <thread>
 
@@ -221,6 +227,21 @@ class EmulatedRigHandler final : public lablink::RigHandler {
   hybrid::EmulatedLab lab_;
 };
 
+// The rig's serving thread gets what the model's step thread gets: SCHED_FIFO and locked memory.
+void RigPrivileges(const LabServeOptions& o) {
+  if (o.rt_priority <= 0) return;
+  auto log = [&](const std::string& m) {
+    if (o.log) o.log(m);
+  };
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+    log(fmt::format("rths lab: mlockall refused ({}): memory not locked; see docs/realtime.md", std::strerror(errno)));
+  sched_param sp{};
+  sp.sched_priority = o.rt_priority;
+  if (int rc = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp); rc != 0)
+    log(fmt::format("rths lab: SCHED_FIFO {} refused ({}): serving at SCHED_OTHER; see docs/realtime.md", o.rt_priority,
+                    std::strerror(rc)));
+}
+
 }  // namespace
 
 int ServeLab(const Scenario& s, const LabServeOptions& o, const std::atomic<bool>* stop) {
@@ -230,6 +251,7 @@ int ServeLab(const Scenario& s, const LabServeOptions& o, const std::atomic<bool
   // Validate the scenario (and report its errors) before listening.
   { BuiltTest probe = BuildTest(s); }
   lablink::LabServer server(lablink::ParseEndpoint(o.listen), o.allow_remote);
+  RigPrivileges(o);
   if (o.on_listening) o.on_listening(server.port());
   for (int n = 0; o.sessions <= 0 || n < o.sessions; ++n) {
     if (stop && stop->load()) break;

@@ -91,6 +91,9 @@ struct LabServeOptions {
   lablink::FaultInjection faults;
   double idle_timeout_s = 5.0;
   int sessions = 0;
+  // The serving thread asks for SCHED_FIFO at this priority and locks memory, as a rig
+  // controller would (0: neither); a refusal is logged and the rig serves without it.
+  int rt_priority = 80;
   std::function<void(const std::string&)> log;
   std::function<void(int port)> on_listening;  // called once bound (the port, useful with :0)
 };
