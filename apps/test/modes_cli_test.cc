@@ -3,13 +3,19 @@
 // and handled by the policy, and nothing hangs; kill -9 of a running test leaves a journal that
 // `rths recover` turns into a readable signals.h5 holding at least (elapsed − 1 s) of samples.
 // Each test runs a few seconds of test time at most.
+#include <arpa/inet.h>
 #include <gtest/gtest.h>
+#include <netinet/in.h>
 #include <signal.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <array>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <vector>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -238,6 +244,59 @@ TEST(Modes, KillNineLeavesAJournalThatRecoverTurnsIntoHdf5) {
   std::string h5 = "h5dump -H " + (dr / "signals.h5").string() + " > " + (dr / "dump").string() + " 2>&1";
   ASSERT_EQ(Exit(std::system(h5.c_str())), 0) << Slurp(dr / "dump");
   EXPECT_NE(Slurp(dr / "dump").find("\"xm\""), std::string::npos);
+}
+
+// `rths lab --simapp` serves a scenario's damper to an OpenSees GenericClient: a client written
+// from the protocol (int32[11] handshake, then dataSize doubles per message, action in slot 0)
+// imposes a sinusoid on a linear viscous damper and gets F = c·v back exactly.
+TEST(Modes, SimAppServesTheScenarioDamperToAGenericClient) {
+  auto d = Dir("simapp");
+  const std::string sets = " --set excitation.source=synthetic --set setup=sim --set damper.model=linear_viscous"
+                           " --set damper.c_N_s_per_m=2e5";
+  Background rig("lab --simapp 127.0.0.1:0 " + kScenario + sets + " --sessions 1", d, "rig");
+  const int port = rig.Port();
+  ASSERT_GT(port, 0) << Slurp(d / "rig.err");
+  int fd = socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);
+  timeval tv{2, 0};
+  setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  const int n = 256;
+  const std::array<std::int32_t, 11> id{1, 1, 1, 0, 1, 0, 0, 0, 1, 0, n};  // GenericClient, 1 DOF
+  ASSERT_EQ(send(fd, id.data(), sizeof id, MSG_NOSIGNAL), static_cast<ssize_t>(sizeof id));
+  auto message = [&](std::initializer_list<double> v) {
+    std::vector<double> m(n, 0.0);
+    std::copy(v.begin(), v.end(), m.begin());
+    return send(fd, m.data(), m.size() * sizeof(double), MSG_NOSIGNAL) == static_cast<ssize_t>(m.size() * sizeof(double));
+  };
+  auto reply = [&] {
+    std::vector<double> m(n, 0.0);
+    auto* p = reinterpret_cast<char*>(m.data());
+    std::size_t got = 0;
+    while (got < m.size() * sizeof(double)) {
+      ssize_t r = recv(fd, p + got, m.size() * sizeof(double) - got, 0);
+      if (r <= 0) return std::vector<double>{};
+      got += static_cast<std::size_t>(r);
+    }
+    return m;
+  };
+  const double X = 0.005, w = 2 * M_PI * 1.5, dt = 1.0 / 1024;
+  for (int k = 1; k <= 200; ++k) {
+    const double t = k * dt, x = X * std::sin(w * t), v = X * w * std::cos(w * t);
+    ASSERT_TRUE(message({3, x, v, -w * w * x, t}));
+    ASSERT_TRUE(message({10}));
+    auto f = reply();
+    ASSERT_EQ(f.size(), static_cast<std::size_t>(n)) << k;
+    ASSERT_EQ(f[0], 2e5 * v) << k;
+    ASSERT_TRUE(message({5}));
+  }
+  ASSERT_TRUE(message({99}));
+  close(fd);
+  EXPECT_EQ(Exit(rig.Wait()), 0);
+  EXPECT_NE(Slurp(d / "rig.err").find("200 trial steps"), std::string::npos) << Slurp(d / "rig.err");
 }
 
 TEST(Modes, BadModeInputIsRejectedWithAClearError) {
