@@ -144,6 +144,20 @@ TEST(Modes, RealtimeGivesTheVirtualResultsAndReportsItsTiming) {
   EXPECT_NE(dump.find("( 1536 )"), std::string::npos);
 }
 
+// The rotor RTDS test (seed 000) runs its test phase on the executive too, with the same results.
+TEST(Modes, RotorRtdsRealtimeGivesTheVirtualResults) {
+  const std::string args = "run " + std::string(RTHS_SOURCE_DIR) +
+                           "/scenarios/rotor_lag_damper_rtds.toml --set duration_s=1.5 --set identification.duration_s=5";
+  auto dv = Dir("rotor_virtual"), dr = Dir("rotor_realtime");
+  ASSERT_EQ(RunCli(args, dv), 0) << Slurp(dv / "stderr");
+  ASSERT_EQ(RunCli(args + " --mode realtime" + kNoAbort, dr), 0) << Slurp(dr / "stderr");
+  json v = Summary(dv), r = Summary(dr);
+  EXPECT_EQ(r["mode"], "realtime");
+  EXPECT_EQ(v["peaks"], r["peaks"]);
+  EXPECT_EQ(v["stop"], r["stop"]);
+  EXPECT_EQ(r["realtime"]["steps"].get<long>(), 1500);
+}
+
 TEST(Modes, LabModeWithAPerfectLinkGivesTheVirtualResults) {
   auto d = Dir("lab_perfect"), dv = Dir("lab_virtual");
   Background rig("lab --listen 127.0.0.1:0 " + kScenario + kSets + " --sessions 1", d, "rig");
