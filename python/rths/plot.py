@@ -57,6 +57,14 @@ Rail HIL runs (summary ``kind = "rail_hil"``, or the channels ``f_desired``, ``f
 
 Errors in the input (missing or foreign signals.h5, unreadable summary.json) print one line
 naming the file on stderr and exit with status 2.
+
+From Python (``import rths.plot``) every figure takes a run directory, an ``rths.Result`` (a run
+that wrote no files: :func:`run_from_result`) or a :class:`Run`, and returns the matplotlib
+figure, or with ``path=`` writes the PNG and returns its path: :func:`time_histories`,
+:func:`hysteresis_loops`, :func:`synchronization`, :func:`spectra`; :func:`plot` writes all the
+figures above. :func:`table1` and :func:`table5` draw the Table-1 (building) and Table-5 (rail)
+layouts from the rows of ``rths.table``; :func:`sweep_maps` the contour maps of ``rths.sweep``
+(seed 001 Figs. 8–10, 12; ``rths.sweep_plot``).
 """
 
 from __future__ import annotations
@@ -714,21 +722,257 @@ FIGURES = (
 )
 
 
-def plot_run(run_dir: str, out_dir: str | None = None, dpi: int = 120) -> list[str]:
-    """Writes every figure whose channels exist; returns the paths written."""
-    run = load_run(run_dir)
-    out_dir = out_dir or run_dir
+def run_from_result(result) -> Run:
+    """The Run of an in-memory result (``rths.Result``: ``signals``, ``units``, ``summary``,
+    ``scenario``, ``rate_hz``), so every figure here draws a run that wrote no files."""
+    signals = {k: np.asarray(v, dtype=float) for k, v in result.signals.items()}
+    units = dict(getattr(result, "units", {}))
+    rate_hz = float(getattr(result, "rate_hz", 0) or 0)
+    summary = dict(getattr(result, "summary", {}) or {})
+    if not signals:
+        raise InputError("the result has no recorded signals to plot")
+    if not (np.isfinite(rate_hz) and rate_hz > 0):
+        rate_hz = float(summary.get("rate_hz", 0) or 0) or 1.0
+    n = len(signals["t"]) if "t" in signals else max(len(v) for v in signals.values())
+    t = signals.pop("t") if "t" in signals else np.arange(n) / rate_hz
+    units.pop("t", None)
+    out = getattr(result, "out", None) or ""
+    return Run(out, getattr(result, "scenario", "") or summary.get("scenario", ""), rate_hz,
+               str(summary.get("rths_version", "")), t, signals, units, summary)
+
+
+def as_run(run) -> Run:
+    """A Run from a run directory (str or path: signals.h5 and summary.json), an ``rths.Result``
+    or a Run."""
+    if isinstance(run, Run):
+        return run
+    if isinstance(run, (str, os.PathLike)):
+        return load_run(os.fspath(run))
+    if hasattr(run, "signals") and hasattr(run, "summary"):
+        return run_from_result(run)
+    raise TypeError(f"expected a run directory, an rths.Result or an rths.plot.Run, got {type(run).__name__}")
+
+
+def _finish(fig, path, dpi):
+    """Returns the figure, or with a path saves it there, closes it and returns the path."""
+    if fig is None or path is None:
+        return fig
+    path = os.fspath(path)
+    if os.path.dirname(path):
+        os.makedirs(os.path.dirname(path), exist_ok=True)
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
+
+
+def time_histories(run, path=None, dpi: int = 120):
+    """Ground acceleration, drifts, accelerations, damper forces and currents against time
+    (``time_histories.png``). ``run``: a run directory, an rths.Result or a Run. Returns the
+    matplotlib Figure (None when the channels are missing), or with ``path`` the file written."""
+    return _finish(figure_time_histories(as_run(run)), path, dpi)
+
+
+def hysteresis_loops(run, path=None, dpi: int = 120):
+    """Damper force against damper displacement and velocity (``damper_loops.png``)."""
+    return _finish(figure_damper_loops(as_run(run)), path, dpi)
+
+
+def synchronization(run, path=None, dpi: int = 120):
+    """Synchronization subspace: measured xm against desired xd with the 45-degree line and
+    the least-squares line, and the interface histories (``synchronization.png``); for a rotor
+    RTDS run, z against x in the γ = 0 and γ = 1 windows (seed 000 Fig. 7)."""
+    r = as_run(run)
+    fig = figure_synchronization(r) if r.has("xd", "xm") else figure_rtds_synchronization(r)
+    return _finish(fig, path, dpi)
+
+
+def _default_spectrum_channels(run: Run) -> list[str]:
+    for group in (["z"], ["drift1", "drift2", "drift3"], ["x1", "x2", "x3"], ["f_measured", "f_desired"],
+                  ["fm", "fd"], ["xm"]):
+        names = run.present(group)
+        if names:
+            return names
+    return [next(iter(run.signals))]
+
+
+def spectra(run, channels=None, path=None, start_s: float | None = None, end_s: float | None = None,
+            fmax_hz: float | None = None, dpi: int = 120):
+    """Amplitude spectra (periodic Hann window, coherent-gain corrected: an on-bin sine reads its
+    amplitude; :func:`amplitude_spectrum`) of ``channels`` (default: z of a rotor RTDS run, else
+    the drifts, floor displacements or forces) over ``start_s``..``end_s`` (default: the whole
+    run), in each channel's unit, up to ``fmax_hz`` (default: min(60 Hz, Nyquist))."""
+    r = as_run(run)
+    names = list(channels) if channels else _default_spectrum_channels(r)
+    missing = [n for n in names if n not in r.signals]
+    if missing:
+        raise KeyError(f"no channel {missing[0]!r} in the run (channels: {', '.join(r.signals)})")
+    m = np.ones_like(r.t, dtype=bool)
+    if start_s is not None:
+        m &= r.t >= start_s
+    if end_s is not None:
+        m &= r.t <= end_s
+    if m.sum() < 4:
+        raise InputError(f"the window {start_s}..{end_s} s holds {int(m.sum())} samples; a spectrum needs >= 4")
+    fig, ax = plt.subplots(figsize=(9, 4.8))
+    for name in names:
+        f, a = amplitude_spectrum(r.signals[name][m], r.rate_hz)
+        unit = r.units.get(name, "")
+        ax.semilogy(f[1:], np.maximum(a[1:], 1e-300), lw=0.9, label=f"{name} [{unit}]" if unit else name)
+    ax.set_xlim(0, fmax_hz or min(60.0, r.rate_hz / 2))
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("amplitude [channel unit]")
+    ax.grid(True, which="both", lw=0.3)
+    ax.legend(fontsize=7)
+    fig.suptitle(_title(r, f"amplitude spectra, {r.t[m][0]:.2f}–{r.t[m][-1]:.2f} s"), fontsize=10)
+    fig.tight_layout()
+    return _finish(fig, path, dpi)
+
+
+# --- tables (rths table) -------------------------------------------------------------------
+
+def _table_rows(table) -> list[dict]:
+    """Rows from an rths.TableResult, a table.json dict, a list of rows, or a directory or file
+    holding table.json."""
+    if hasattr(table, "rows"):
+        return list(table.rows)
+    if isinstance(table, dict):
+        return list(table.get("rows", []))
+    if isinstance(table, (str, os.PathLike)):
+        p = os.fspath(table)
+        if os.path.isdir(p):
+            p = os.path.join(p, "table.json")
+        try:
+            with open(p, encoding="utf-8") as f:
+                return list(json.load(f).get("rows", []))
+        except (OSError, ValueError, AttributeError) as e:
+            raise InputError(f"{p}: cannot read the table ({e})") from None
+    return list(table)
+
+
+TABLE1_QUANTITIES = (
+    ("drift_mm", 0, "drift 1 [mm]"), ("drift_mm", 1, "drift 2 [mm]"), ("drift_mm", 2, "drift 3 [mm]"),
+    ("abs_accel_g", 0, "abs accel 1 [g]"), ("abs_accel_g", 1, "abs accel 2 [g]"), ("abs_accel_g", 2, "abs accel 3 [g]"),
+    ("damper_force_kN", None, "damper force [kN]"),
+)
+
+
+def table1(table, path=None, dpi: int = 120):
+    """The seed 002 Table 1 layout of ``rths table`` as bar charts: one panel per quantity (peak
+    drifts, absolute accelerations, damper force), one group per control case, one bar per line
+    (setup), the % change against passive_on of the same line above each bar."""
+    rows = _table_rows(table)
+    if not rows or "peaks" not in rows[0]:
+        raise InputError("table1 needs the rows of a building table (rths table of a hybrid scenario)")
+    columns, lines = [], []
+    for r in rows:
+        if r["control"] not in columns:
+            columns.append(r["control"])
+        if r["line"] not in lines:
+            lines.append(r["line"])
+    cell = {(r["control"], r["line"]): r for r in rows}
+    fig, axes = plt.subplots(4, 2, figsize=(12, 12))
+    width = 0.8 / max(1, len(lines))
+    x = np.arange(len(columns))
+    for ax, (key, idx, label) in zip(axes.flat, TABLE1_QUANTITIES):
+        for j, line in enumerate(lines):
+            vals, pcts = [], []
+            for c in columns:
+                r = cell.get((c, line))
+                v = np.nan
+                if r is not None:
+                    p = r["peaks"].get(key)
+                    v = p[idx] if idx is not None and isinstance(p, list) and idx < len(p) else (
+                        p if idx is None else np.nan)
+                vals.append(np.nan if v is None else float(v))
+                pct = (r or {}).get("pct_vs_passive_on", {}).get(label) if r else None
+                pcts.append(pct)
+            bars = ax.bar(x + (j - (len(lines) - 1) / 2) * width, vals, width, label=line)
+            for b, pct in zip(bars, pcts):
+                if isinstance(pct, (int, float)) and np.isfinite(pct):
+                    ax.annotate(f"{pct:+.0f}%", (b.get_x() + b.get_width() / 2, b.get_height()),
+                                ha="center", va="bottom", fontsize=6)
+        ax.set_xticks(x)
+        ax.set_xticklabels(columns, rotation=20, ha="right", fontsize=7)
+        ax.set_ylabel(label)
+        ax.grid(True, axis="y", lw=0.3)
+    axes.flat[0].legend(fontsize=7)
+    axes.flat[-1].set_axis_off()
+    exc = rows[0].get("excitation", "")
+    fig.suptitle(f"peak responses per control case and setup (seed 002 Table 1 layout){': ' + exc if exc else ''}",
+                 fontsize=10)
+    fig.tight_layout()
+    return _finish(fig, path, dpi)
+
+
+def table5(table, path=None, dpi: int = 120):
+    """The seed 003 Table 5 layout of ``rths table`` on a rail_hil scenario: tracking κ (Eq. 21)
+    and force RMSE against the specimen temperature, one line per inverse model, with the
+    seed's κ where it gives one."""
+    rows = _table_rows(table)
+    if not rows or "inverse" not in rows[0]:
+        raise InputError("table5 needs the rows of a rail_hil table (inverse, temperature_C, tracking)")
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.6))
+    by_inverse: dict[str, list[dict]] = {}
+    for r in rows:
+        by_inverse.setdefault(str(r["inverse"]), []).append(r)
+
+    def num(v):
+        return float(v) if isinstance(v, (int, float)) else np.nan
+
+    for k, (inv, rs) in enumerate(by_inverse.items()):
+        rs = sorted(rs, key=lambda r: num(r.get("temperature_C")))
+        temp = [num(r.get("temperature_C")) for r in rs]
+        color = f"C{k}"
+        a1.plot(temp, [num(r["tracking"].get("kappa")) for r in rs], "o-", color=color, label=f"{inv} (rths)")
+        seed = [num(r["tracking"].get("seed_003_kappa")) for r in rs]
+        if np.isfinite(seed).any():
+            a1.plot(temp, seed, "s--", mfc="none", color=color, label=f"{inv} (seed 003 Table 5)")
+        a2.plot(temp, [num(r["tracking"].get("rmse_N")) for r in rs], "o-", color=color, label=inv)
+    a1.set_xlabel("specimen temperature [°C]")
+    a1.set_ylabel("tracking κ (Eq. 21)")
+    a2.set_xlabel("specimen temperature [°C]")
+    a2.set_ylabel("force RMSE [N]")
+    for a in (a1, a2):
+        a.grid(True, lw=0.3)
+        a.legend(fontsize=7)
+    fig.suptitle("rail HIL: force tracking per inverse model and temperature (seed 003 Table 5 layout)",
+                 fontsize=10)
+    fig.tight_layout()
+    return _finish(fig, path, dpi)
+
+
+def sweep_maps(sweep, out=None) -> list[str]:
+    """The maps of an ``rths sweep`` (seed 001 Figs. 8–10, 12: J_XY contours with the feasible
+    domain, the F_peak constraint contour, hub-load maps, O/S/N/R histories; rths.sweep_plot)
+    for an rths.SweepResult or a sweep directory; writes PNGs into ``out`` (default: the sweep's
+    directory) and returns their paths."""
+    from . import sweep_plot
+
+    directory = getattr(sweep, "dir", None) or os.fspath(sweep)
+    return sweep_plot.plot_all(directory, os.fspath(out) if out is not None else None)
+
+
+def plot(run, out_dir=None, dpi: int = 120) -> list[str]:
+    """Every figure ``rths plot`` writes for this run whose channels exist, into ``out_dir``
+    (default: the run directory; required for a Result that wrote no files); returns the paths."""
+    r = as_run(run)
+    out_dir = os.fspath(out_dir) if out_dir is not None else r.path
+    if not out_dir:
+        raise ValueError("plot: out_dir is needed for a run that wrote no files")
     os.makedirs(out_dir, exist_ok=True)
     written = []
     for filename, make in FIGURES:
-        fig = make(run)
+        fig = make(r)
         if fig is None:
             continue
-        path = os.path.join(out_dir, filename)
-        fig.savefig(path, dpi=dpi)
-        plt.close(fig)
-        written.append(path)
+        written.append(_finish(fig, os.path.join(out_dir, filename), dpi))
     return written
+
+
+def plot_run(run_dir: str, out_dir: str | None = None, dpi: int = 120) -> list[str]:
+    """Writes every figure whose channels exist; returns the paths written."""
+    run = load_run(run_dir)
+    return plot(run, out_dir or run_dir, dpi)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -3,10 +3,17 @@ rths_library(NAME inverse
   SOURCES lookup_table.cc mlp.cc tf_bpnn.cc model_file.cc
   DEPS rths::core rths::dampers rths::compensation Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json)
 
-# train_tf_bpnn: builds data/inverse/*.json from an emulated specimen (links scenario for the
-# [damper] table; scenario is defined later, target names resolve at generate time).
+# Building the models from a specimen file (training.h), shared by train_tf_bpnn and the Python
+# module. It links scenario for the [damper] table, so it is not part of rths_inverse (scenario
+# is defined later; target names resolve at generate time).
+add_library(rths_inverse_training STATIC training.cc)
+target_include_directories(rths_inverse_training PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(rths_inverse_training PUBLIC rths_inverse rths_scenario fmt::fmt)
+add_library(rths::inverse_training ALIAS rths_inverse_training)
+
+# train_tf_bpnn: builds data/inverse/*.json from an emulated specimen.
 add_executable(train_tf_bpnn train_tf_bpnn_main.cc)
-target_link_libraries(train_tf_bpnn PRIVATE rths_inverse rths_scenario CLI11::CLI11)
+target_link_libraries(train_tf_bpnn PRIVATE rths_inverse_training CLI11::CLI11)
 
 rths_test(NAME inverse_test
   SOURCES test/lookup_table_test.cc test/mlp_test.cc test/tf_bpnn_test.cc test/model_file_test.cc

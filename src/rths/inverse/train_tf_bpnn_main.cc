@@ -22,9 +22,7 @@
 #include "rths/inverse/lookup_table.h"
 #include "rths/inverse/model_file.h"
 #include "rths/inverse/tf_bpnn.h"
-#include "rths/scenario/build.h"
-#include "rths/scenario/scenario.h"
-#include "rths/scenario/table_reader.h"
+#include "rths/inverse/training.h"
 
 int main(int argc, char** argv) {
   CLI::App app{"Train the seed-003 TF-BPNN and build the look-up table from an emulated damper"};
@@ -55,48 +53,25 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   CLI11_PARSE(app, argc, argv);
   try {
-    namespace sc = rths::scenario;
-    auto s = sc::LoadScenario(specimen, sets);
-    sc::TableReader r(&s.root, s.path, "");
-    const std::string description = r.String("description", "");
-    r.String("name", "");
-    const double rate = r.Number("rate_hz", 1000.0, 100.0, 100000.0);
-    std::string model;
-    int substeps = 1;
-    auto damper = sc::BuildDamper(s, r.Sub("damper"), &model, &substeps);
-    r.CheckUnknown();
-    ds.dt = ts.dt = 1.0 / rate;
-    ds.substeps = ts.substeps = substeps;
-    to.lm.seed = ds.seed;
+    auto sp = rths::inverse::LoadSpecimen(specimen, sets);
+    // Both specs are checked before anything runs (bad input fails fast, nothing half-written).
+    ds.dt = ts.dt = 1.0 / sp.rate_hz;
+    ds.substeps = ts.substeps = sp.substeps;
     ds.Validate(specimen);
     ts.Validate(specimen);
     std::filesystem::create_directories(out_dir);
-    const std::string overrides = s.overrides.empty() ? "" : fmt::format(" with --set {}", fmt::join(s.overrides, " "));
     auto t0 = std::chrono::steady_clock::now();
 
     // Look-up table.
-    auto table = rths::inverse::CharacterizeForceTable(*damper, ts);
     const std::string lookup_path = (std::filesystem::path(out_dir) / lookup_name).string();
-    rths::inverse::SaveLookupTable(
-        lookup_path, table,
-        fmt::format("Built by train_tf_bpnn from {}{} (damper \"{}\", {}): steady force of {:g} Hz triangular "
-                    "runs at {} speeds x {} currents{}",
-                    specimen, overrides, model, description, ts.frequency_hz, ts.speeds.size(), ts.currents.size(),
-                    ts.min_amplitude_m > 0
-                        ? fmt::format(" (amplitude at least {:g} mm: lower frequency at the slow speeds)",
-                                      1e3 * ts.min_amplitude_m)
-                        : ""));
+    rths::inverse::BuildLookupTableFile(sp, ts, lookup_path);
     std::cout << "written: " << lookup_path << "\n";
 
     // TF-BPNN.
-    auto data = rths::inverse::GenerateTfBpnnDataset(*damper, ds);
-    auto net = rths::inverse::TrainTfBpnn(data, ds, to, [](std::string_view name, int e, double mse, double g) {
+    const std::string tf_path = (std::filesystem::path(out_dir) / tf_name).string();
+    auto net = rths::inverse::TrainTfBpnnFile(sp, ds, to, tf_path, [](std::string_view name, int e, double mse, double g) {
       if (e % 20 == 0) std::cerr << fmt::format("{:>8} epoch {:4d}: train MSE {:.6g}, gamma {:.1f}\n", name, e, mse, g);
     });
-    net.description = fmt::format("Built by train_tf_bpnn from {}{} ({}). {}", specimen, overrides, description,
-                                  net.description);
-    const std::string tf_path = (std::filesystem::path(out_dir) / tf_name).string();
-    rths::inverse::SaveTfBpnnModel(tf_path, net);
     const auto& m = net.metrics;
     double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::cout << fmt::format("{:<22}{:>14}{:>14}{:>14}{:>14}\n", "network (rows)", "train MSE", "test MSE",

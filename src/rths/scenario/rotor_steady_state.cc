@@ -200,7 +200,7 @@ RunResult RunRotorSteadyState(const Scenario& s, const RunOptions& o) {
   out.summary["timing"] = {{"wall_s", wall},
                            {"ms_per_revolution", res.revolutions ? 1e3 * wall / res.revolutions : 0.0}};
   out.exit_code = res.converged ? 0 : 3;
-  if (!o.out_dir.empty()) {
+  if (!o.out_dir.empty() || o.recording) {
     const Recording rec = RotorSteadyStateRecording(*b.model);
     const double rate = b.model->params().rotor_steps_per_rev * b.model->blade().rotor_speed() / (2 * std::numbers::pi);
     WriteRunFiles(o, rec, {s.name, rate, {{"kind", "rotor_steady_state"}, {"stop_reason", reason}, {"scenario_file", s.path}}},

@@ -203,6 +203,7 @@ namespace fs = std::filesystem;
 
 void WriteRunFiles(const RunOptions& o, const Recording& rec, const runtime::SignalFileInfo& info,
                    RunResult& r) {
+  if (o.recording) o.recording(rec, info);
   if (o.out_dir.empty()) return;
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);

@@ -36,6 +36,11 @@ struct RunOptions {
   int rt_cpu = -1;                 // CPU the step thread is pinned to (-1: not pinned)
   int abort_after_overruns = 10;   // consecutive overruns that trip the failsafe (0: never)
   double journal_flush_s = 0.25;   // the crash-safe journal's flush interval (realtime, lab)
+
+  // Called once at the end of the run with the recorded signals (and the signals.h5 metadata),
+  // before any file is written, whether or not out_dir is set: how a front end that keeps the
+  // signals in memory (the Python module) gets them. May be empty.
+  std::function<void(const Recording& rec, const runtime::SignalFileInfo& info)> recording;
 };
 
 // The run modes, in documentation order.
