@@ -54,7 +54,7 @@ class ConfigError(ValueError):
 
 
 try:
-    from . import _core  # noqa: E402
+    _core = importlib.import_module(f"{__name__}._core")
 except ImportError as _e:  # the plotting works without the compiled part
     _core = None
     _core_error: ImportError | None = _e

@@ -14,6 +14,7 @@ set(RTHS_PYTHON_BUILD_DIR "${CMAKE_BINARY_DIR}/python/rths")
 
 pybind11_add_module(rths_python MODULE module.cc ${PROJECT_SOURCE_DIR}/apps/stability_cmd.cc)
 target_link_libraries(rths_python PRIVATE rths::scenario rths::inverse_training)
+target_include_directories(rths_python PRIVATE ${PROJECT_SOURCE_DIR}/apps)
 target_compile_definitions(rths_python PRIVATE RTHS_VERSION="${PROJECT_VERSION}")
 set_target_properties(rths_python PROPERTIES
   OUTPUT_NAME _core

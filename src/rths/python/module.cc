@@ -26,6 +26,7 @@
 #include <fmt/format.h>
 
 #include <atomic>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -33,7 +34,6 @@
 #include <string>
 #include <vector>
 
-#include "../../../apps/stability_cmd.h"
 #include "rths/core/error.h"
 #include "rths/inverse/model_file.h"
 #include "rths/inverse/training.h"
@@ -41,6 +41,7 @@
 #include "rths/scenario/scenario.h"
 #include "rths/scenario/sweep.h"
 #include "rths/scenario/table.h"
+#include "stability_cmd.h"  // apps/: the `rths stability` verb
 
 namespace py = pybind11;
 
@@ -284,7 +285,6 @@ class InverseModelHandle {
 py::dict TrainTfBpnn(const std::string& specimen, const std::string& out_path, const std::vector<std::string>& sets,
                      int epochs, int rows, std::uint64_t seed, int primary_hidden, int secondary_hidden,
                      double h_time_constant, double h_delay, py::object progress) {
-  Watch watch(py::none());
   inverse::TfBpnnModel net;
   std::optional<py::error_already_set> error;
   {
