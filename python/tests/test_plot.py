@@ -424,3 +424,76 @@ def test_rail_hil_carbody_figure_shows_estimated_and_true_velocity_in_mm_s(tmp_p
     labels = [ln.get_label() for ln in cur.axes[0].lines]
     assert labels == ["command (inverse model) i_cmd", "coil current (fuzzy PI loop) i_coil"]
     plt.close(cur)
+
+
+# --- the Python API: figures of an in-memory result, tables -----------------------------------
+
+class FakeResult:
+    """The attributes of rths.Result the plots read (a run that wrote no files)."""
+
+    def __init__(self):
+        self.signals = synthetic_signals()
+        self.units = {k: UNITS[k] for k in self.signals}
+        self.summary = {"scenario": "synthetic", "rths_version": "0", "rate_hz": RATE}
+        self.scenario = "synthetic"
+        self.rate_hz = RATE
+        self.out = None
+
+
+def test_figures_of_an_in_memory_result_equal_those_of_its_directory(tmp_path):
+    res = FakeResult()
+    run = plot.as_run(res)
+    assert "t" not in run.signals and np.array_equal(run.t, res.signals["t"])
+    write_run(str(tmp_path), synthetic_signals())
+    from_dir = plot.load_run(str(tmp_path))
+    for name in from_dir.signals:
+        np.testing.assert_array_equal(run.signals[name], from_dir.signals[name])
+    written = plot.plot(res, str(tmp_path / "png"))
+    assert {os.path.basename(p) for p in written} == {"time_histories.png", "damper_loops.png",
+                                                      "synchronization.png"}
+    p = plot.spectra(res, ["x1"], str(tmp_path / "sp.png"))
+    assert mpimg.imread(p).shape[0] > 100
+    fig = plot.spectra(res, ["x1"])
+    # A 1.5 Hz, 10 mm sine (x1): the spectrum's peak is at 1.5 Hz with about its amplitude.
+    line = fig.axes[0].get_lines()[0]
+    f, a = line.get_xdata(), line.get_ydata()
+    assert f[np.argmax(a)] == pytest.approx(1.5, abs=0.26) and np.max(a) == pytest.approx(0.01, rel=0.2)
+    plt.close(fig)
+    with pytest.raises(KeyError, match="nope"):
+        plot.spectra(res, ["nope"])
+
+
+def table1_rows():
+    rows = []
+    for line in ("sim", "lehigh"):
+        for k, control in enumerate(("passive_on", "clipped_optimal_bang_bang")):
+            peaks = {"drift_mm": [10.0 + k, 8.0, 5.0], "abs_accel_g": [0.5, 0.6, 0.7], "damper_force_kN": 100.0 + k}
+            row = {"control": control, "line": line, "peaks": peaks, "variant": {"control": control, "setup": line}}
+            if k:
+                row["pct_vs_passive_on"] = {"drift 1 [mm]": 10.0}
+            rows.append(row)
+    return rows
+
+
+def test_table1_draws_one_bar_per_control_and_setup(tmp_path):
+    fig = plot.table1({"rows": table1_rows()})
+    ax = fig.axes[0]
+    heights = sorted(round(b.get_height(), 6) for b in ax.patches)
+    assert heights == [10.0, 10.0, 11.0, 11.0]
+    assert [t.get_text() for t in ax.texts] == ["+10%", "+10%"]
+    plt.close(fig)
+    (tmp_path / "table.json").write_text(json.dumps({"rows": table1_rows()}))
+    assert mpimg.imread(plot.table1(str(tmp_path), str(tmp_path / "t1.png"))).shape[0] > 100
+    with pytest.raises(plot.InputError):
+        plot.table1([{"inverse": "lookup"}])
+
+
+def test_table5_plots_kappa_and_rmse_against_temperature(tmp_path):
+    rows = [{"inverse": inv, "temperature_C": temp, "label": f"{inv}-{temp}",
+             "tracking": {"kappa": kap, "rmse_N": 100 * (1 - kap), "seed_003_kappa": kap + 0.01}}
+            for inv, base in (("lookup", 0.8), ("tf_bpnn", 0.95)) for temp, kap in ((45, base), (20, base - 0.1))]
+    fig = plot.table5(rows)
+    lines = fig.axes[0].get_lines()
+    assert list(lines[0].get_xdata()) == [20, 45] and list(lines[0].get_ydata()) == pytest.approx([0.7, 0.8])
+    plt.close(fig)
+    assert mpimg.imread(plot.table5(rows, str(tmp_path / "t5.png"))).shape[0] > 100
