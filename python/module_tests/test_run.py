@@ -147,7 +147,7 @@ def test_a_python_thread_runs_while_a_run_computes():
     th.start()
     time.sleep(0.02)
     t0 = time.monotonic()
-    r = rths.run(BUILDING, set=dict(SHORT, duration_s=3.0, **{"excitation.synthetic.duration_s": 3.0},
+    r = rths.run(BUILDING, set=dict(SHORT, duration_s=20.0, **{"excitation.synthetic.duration_s": 20.0},
                                     rate_hz=8192, setup="lehigh"))
     t1 = time.monotonic()
     stop.set()

@@ -63,8 +63,6 @@ def write_sweep(d):
 
 
 def test_sweep_on_a_tiny_grid_equals_the_cli_sweep_csv(tmp_path):
-    import rths.plot
-
     path = write_sweep(tmp_path)
     s = rths.sweep(path, threads=2)
     cli("sweep", path, "--out", str(tmp_path / "cli"), "--threads", "1", "--quiet", "--no-plots")
@@ -80,12 +78,21 @@ def test_sweep_on_a_tiny_grid_equals_the_cli_sweep_csv(tmp_path):
     assert s.columns["J_XY"][centre][0] == pytest.approx(1.0, abs=1e-9)
     assert s.grid("J_XY").shape == (3, 3)
     assert s.analysis["counts"]["grid"] == 9 and s.analysis["points"]["N"] is not None
-    written = rths.plot.sweep_maps(s, tmp_path / "maps")
-    assert {os.path.basename(p) for p in written} >= {"sweep_jxy.png", "sweep_fpeak.png"}
-    with pytest.raises(rths.ConfigError, match="sweep.toml"):
-        (tmp_path / "bad.toml").write_text('scenario = "rotor.toml"\n[grid]\n'
-                                           '"semi_active.p1" = { from = 1.0, to = -1.0, points = 3 }\n')
+    (tmp_path / "bad.toml").write_text('scenario = "rotor.toml"\n[grid]\n'
+                                       '"semi_active.p1" = { from = 1.0, to = -1.0, points = 3 }\n')
+    with pytest.raises(rths.ConfigError, match=r"bad\.toml: key 'grid\.\"semi_active\.p1\"\.to' = -1"):
         rths.sweep(str(tmp_path / "bad.toml"))
+
+
+def test_sweep_maps_of_a_sweep_result(tmp_path):
+    import matplotlib.image as mpimg
+    import rths.plot
+
+    s = rths.sweep(write_sweep(tmp_path), threads=2)
+    written = rths.plot.sweep_maps(s, tmp_path / "maps")
+    assert {os.path.basename(p) for p in written} >= {"sweep_jxy.png", "sweep_fpeak.png", "sweep_hub_loads.png"}
+    for p in written:
+        assert mpimg.imread(p).shape[0] > 100
 
 
 def test_stability_of_a_one_dof_delay_system_is_the_analytic_critical_delay(tmp_path):
@@ -104,8 +111,12 @@ def test_stability_of_a_one_dof_delay_system_is_the_analytic_critical_delay(tmp_
         rths.stability(f)
 
 
-def test_stability_of_a_rotor_scenario_equals_the_cli():
-    path = os.path.join(SOURCE_DIR, "scenarios", "rotor_lag_damper_rtds.toml")
+def test_stability_of_a_rotor_scenario_equals_the_cli(tmp_path):
+    # The rotor blade with the specimen damper linearized as two slopes (docs/stability.md); the
+    # spectral verification is left out to keep the test short.
+    path = tmp_path / "rotor.toml"
+    path.write_text('kind = "rotor_rtds"\n[blade]\nfile = "' + os.path.join(SOURCE_DIR, "data/rotor/blade_5b_3p5hz.toml")
+                    + '"\n[damper]\nmodel = "hydraulic_semi_active"\n[stability]\nverify = false\n')
     j = rths.stability(path)
-    assert j == json.loads(cli("stability", path, "--json").stdout)
+    assert j == json.loads(cli("stability", str(path), "--json").stdout)
     assert j["critical_delay_s"] > 0 and j["limiting_slope"] in ("c1", "c2")
