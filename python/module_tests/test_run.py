@@ -181,3 +181,26 @@ def test_plot_functions_write_pngs_from_a_result_without_files(tmp_path):
         rths.plot.plot(r)
     fig = rths.plot.spectra(r)
     assert fig is not None and math.isclose(fig.axes[0].get_xlim()[1], 60.0)
+
+
+def test_ctrl_c_stops_a_run_and_raises_keyboard_interrupt():
+    import signal
+
+    # SIGINT from another thread while the main thread is in the engine (GIL released): the next
+    # progress report sees it, the run stops (reason "signal") and KeyboardInterrupt is raised.
+    long = dict(SHORT, duration_s=60.0, **{"excitation.synthetic.duration_s": 60.0}, rate_hz=8192)
+    timer = threading.Timer(0.05, lambda: os.kill(os.getpid(), signal.SIGINT))
+    old = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        t0 = time.monotonic()
+        timer.start()
+        with pytest.raises(KeyboardInterrupt):
+            rths.run(BUILDING, set=long)
+        interrupted = time.monotonic() - t0
+    finally:
+        timer.cancel()
+        signal.signal(signal.SIGINT, old)
+    t0 = time.monotonic()
+    rths.run(BUILDING, set=dict(long, duration_s=6.0, **{"excitation.synthetic.duration_s": 6.0}))
+    tenth = time.monotonic() - t0
+    assert interrupted < 5 * tenth, (interrupted, tenth)  # far less than the 60 s test's ~10 x tenth
