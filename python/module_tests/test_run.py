@@ -112,6 +112,10 @@ def test_realtime_mode_paces_the_run_and_reports_its_timing():
     r = rths.run(BUILDING, set=dict(SHORT, duration_s=0.25), mode="realtime", rt_priority=0)
     wall = time.monotonic() - t0
     assert r.summary["mode"] == "realtime" and "realtime" in r.summary
+    # The executive's per-step figures, one sample per step (signals.h5 /realtime).
+    rt = r.groups["realtime"]
+    assert rt["rt_compute_us"].unit == "us" and len(rt["rt_compute_us"]) == r.summary["realtime"]["compute_us"]["count"] > 0
+    assert rt["rt_compute_us"].data.max() == pytest.approx(r.summary["realtime"]["compute_us"]["max"], rel=1e-9)
     assert r.summary["stop"]["reason"] == "completed"
     assert wall >= 0.24  # paced by the clock: 0.25 s of test take at least 0.25 s
     # The same numbers as the virtual run (docs/realtime.md: results equal the virtual run's).

@@ -166,7 +166,10 @@ class Result:
     * ``exit_code``: 0 completed, 3 the test stopped abnormally (``summary["stop"]["reason"]``);
     * ``files``: what was written (summary.json first) when ``out`` was given, else empty;
     * ``messages``: notes the run printed (e.g. real-time privileges it could not get);
-    * ``scenario``, ``rate_hz``: the scenario's name and the recording's sample rate.
+    * ``scenario``, ``rate_hz``: the scenario's name and the recording's sample rate;
+    * ``groups``: further recordings, group → channel name → :class:`Signal` (realtime and lab
+      runs: ``groups["realtime"]``, the executive's per-step wake-up latency, compute time and
+      period jitter in µs, as signals.h5 ``/realtime``).
 
     ``rths.plot.plot(result, out_dir)`` and the other functions of :mod:`rths.plot` draw it
     without files (``result.to_run()`` is the adapter they use).
@@ -187,6 +190,9 @@ class Result:
             self.signals[name] = data
             self.units[name] = unit
             self.descriptions[name] = desc
+        self.groups: dict[str, dict[str, Signal]] = {
+            g: {name: Signal(name, unit, desc, data) for name, unit, desc, data in chans}
+            for g, chans in raw.get("groups", {}).items()}
 
     @property
     def out(self) -> str | None:

@@ -54,8 +54,20 @@ struct Channel {
   std::vector<double> data;
 };
 
+std::vector<Channel> Channels(const Recording& rec) {
+  std::vector<Channel> out;
+  for (std::size_t c = 0; c < rec.channel_count(); ++c) {
+    const int h = static_cast<int>(c);
+    auto d = rec.data(h);
+    out.push_back({rec.name(h), rec.unit(h), rec.description(h), std::vector<double>(d.begin(), d.end())});
+  }
+  return out;
+}
+
+
 struct Signals {
   std::vector<Channel> channels;
+  std::map<std::string, std::vector<Channel>> groups;  // further recordings (e.g. "realtime")
   std::string scenario;
   double rate_hz = 0;
   std::map<std::string, std::string> attributes;
@@ -67,6 +79,12 @@ py::array_t<double> ToNumpy(std::vector<double>&& v) {
   py::capsule free_when_done(owned, [](void* p) { delete static_cast<std::vector<double>*>(p); });
   return py::array_t<double>({static_cast<py::ssize_t>(owned->size())}, {sizeof(double)}, owned->data(),
                              free_when_done);
+}
+
+py::list ToPython(std::vector<Channel>& channels) {
+  py::list out;
+  for (auto& c : channels) out.append(py::make_tuple(c.name, c.unit, c.description, ToNumpy(std::move(c.data))));
+  return out;
 }
 
 // Progress and Ctrl-C while the GIL is released: the callback runs with the GIL taken back; a
@@ -159,12 +177,10 @@ py::dict Run(const std::string& path, const std::vector<std::string>& overrides,
       sig.scenario = info.scenario;
       sig.rate_hz = info.rate_hz;
       sig.attributes = info.attributes;
-      sig.channels.clear();
-      for (std::size_t c = 0; c < rec.channel_count(); ++c) {
-        const int h = static_cast<int>(c);
-        auto d = rec.data(h);
-        sig.channels.push_back({rec.name(h), rec.unit(h), rec.description(h), std::vector<double>(d.begin(), d.end())});
-      }
+      sig.channels = Channels(rec);
+      sig.groups.clear();
+      for (const auto& [name, g] : info.groups)
+        if (g) sig.groups[name] = Channels(*g);
     };
     r = scenario::RunScenario(s, o);
   }
@@ -174,10 +190,10 @@ py::dict Run(const std::string& path, const std::vector<std::string>& overrides,
   res["exit_code"] = r.exit_code;
   res["files"] = r.files;
   res["messages"] = messages;
-  py::list channels;
-  for (auto& c : sig.channels)
-    channels.append(py::make_tuple(c.name, c.unit, c.description, ToNumpy(std::move(c.data))));
-  res["channels"] = channels;
+  res["channels"] = ToPython(sig.channels);
+  py::dict groups;
+  for (auto& [name, g] : sig.groups) groups[py::str(name)] = ToPython(g);
+  res["groups"] = groups;
   res["scenario"] = sig.scenario;
   res["rate_hz"] = sig.rate_hz;
   res["attributes"] = sig.attributes;
