@@ -8,7 +8,8 @@
 //   rths table SCENARIO.toml --vary key=a,b,... [--vary ...] [--set ...] [--out DIR]
 //   rths plot DIR [--out OUTDIR]
 //   rths stability FILE.toml [--json]     (a [dde] table, or a rotor-blade scenario)
-//   rths sweep SWEEP.toml [--out DIR] [--threads N] [--quiet] [--no-plots]
+//   rths sweep SWEEP.toml [--out DIR] [--threads N] [--quiet] [--no-plots]   (also under mpirun)
+//   rths export --mat DIR [--out FILE.mat]
 //
 // Exit status: 0 completed; 2 bad input (scenario, record, command line); 3 the test stopped
 // abnormally (failsafe, signal, ...); 1 an internal or I/O error.
@@ -30,6 +31,7 @@
 #include "rths/scenario/run.h"
 #include "rths/scenario/scenario.h"
 #include "cli_util.h"
+#include "export_cmd.h"
 #include "stability_cmd.h"
 #include "sweep_cmd.h"
 #include "table.h"
@@ -193,6 +195,11 @@ int main(int argc, char** argv) {
   sweep->add_flag("--quiet", quiet, "No progress output");
   sweep->add_flag("--no-plots", no_plots, "Do not write the plots");
 
+  std::string export_mat, export_out;
+  auto* exp = app.add_subcommand("export", "Convert a run directory (signals.h5 + summary.json) to another format");
+  exp->add_option("--mat", export_mat, "Run directory to write as a MATLAB .mat file (MAT v5, compressed)")->required();
+  exp->add_option("--out", export_out, "The .mat file to write (default DIR/<dir name>.mat)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -218,6 +225,7 @@ int main(int argc, char** argv) {
     if (*table) return rths::apps::CmdTable(path, varies, sets, out, signals, quiet, &g_stop);
     if (*plot) return CmdPlot(plot_dir, out);
     if (*sweep) return rths::apps::CmdSweep(sweep_file, out, sweep_threads, quiet, !no_plots, &g_stop);
+    if (*exp) return rths::apps::CmdExportMat(export_mat, export_out, std::cout);
     if (*stability) return rths::apps::CmdStability(stability_file, stability_json, std::cout);
   } catch (const rths::ConfigError& e) {
     std::cerr << "rths: error: " << e.what() << "\n";

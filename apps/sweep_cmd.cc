@@ -13,21 +13,131 @@
 #include <functional>
 #include <iostream>
 #include <memory>
+#include <thread>
+#include <vector>
 
+#include "rths/core/error.h"
 #include "rths/scenario/sweep.h"
+
+#ifdef RTHS_HAVE_MPI
+#include <mpi.h>
+#endif
 
 namespace rths::apps {
 
+namespace {
+
+// An `mpirun`/`srun` launch: the launcher's environment names the world size.
+int LaunchedRanks() {
+  for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_SIZE"})
+    if (const char* e = std::getenv(v)) return std::max(1, std::atoi(e));
+  return 1;
+}
+
+#ifdef RTHS_HAVE_MPI
+struct MpiSession {
+  MpiSession() {
+    int provided = 0;
+    MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &size);
+  }
+  ~MpiSession() { MPI_Finalize(); }
+  int rank = 0, size = 1;
+};
+
+// Every rank's points on rank 0 (the others get their own back).
+std::vector<scenario::SweepResult> Gather(const scenario::SweepResult& mine, const MpiSession& mpi) {
+  const std::string text = scenario::SweepPointsToJson(mine).dump();
+  int len = static_cast<int>(text.size());
+  std::vector<int> lens(mpi.size), offsets(mpi.size);
+  MPI_Gather(&len, 1, MPI_INT, lens.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::string all;
+  if (mpi.rank == 0) {
+    std::size_t total = 0;
+    for (int r = 0; r < mpi.size; ++r) {
+      offsets[r] = static_cast<int>(total);
+      total += lens[r];
+    }
+    all.resize(total);
+  }
+  MPI_Gatherv(text.data(), len, MPI_CHAR, all.data(), lens.data(), offsets.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+  std::vector<scenario::SweepResult> parts;
+  if (mpi.rank != 0) return parts;
+  for (int r = 0; r < mpi.size; ++r) {
+    scenario::SweepResult p;
+    scenario::SweepPointsFromJson(nlohmann::json::parse(all.substr(offsets[r], lens[r])), p);
+    parts.push_back(std::move(p));
+  }
+  return parts;
+}
+#endif
+
+}  // namespace
+
 int CmdSweep(const std::string& path, std::string out, int threads, bool quiet, bool plots,
              const std::atomic<const char*>* stop_flag) {
+  int rank = 0, ranks = 1;
+#ifdef RTHS_HAVE_MPI
+  std::unique_ptr<MpiSession> mpi;
+  if (LaunchedRanks() > 1) {
+    mpi = std::make_unique<MpiSession>();
+    rank = mpi->rank;
+    ranks = mpi->size;
+  }
+#else
+  if (LaunchedRanks() > 1)
+    throw ConfigError(fmt::format("rths sweep was started by an MPI launcher with {} processes, but this rths is built "
+                                  "without MPI (configure with libopenmpi-dev installed and -DRTHS_MPI=ON)",
+                                  LaunchedRanks()));
+#endif
   const scenario::SweepSpec spec = scenario::ReadSweep(path);
   const std::string stem = std::filesystem::path(path).stem().string();
   if (out.empty()) out = !spec.out.empty() ? spec.out : fmt::format("runs/{}-{}", stem, Timestamp());
   scenario::SweepOptions o;
   o.threads = threads;
+  o.rank = rank;
+  o.ranks = ranks;
+  if (ranks > 1 && threads == 0) {
+    // The cores of a node shared among its ranks.
+    const char* local = std::getenv("OMPI_COMM_WORLD_LOCAL_SIZE");
+    const int per_node = local ? std::max(1, std::atoi(local)) : ranks;
+    o.threads = std::max(1, static_cast<int>(std::thread::hardware_concurrency()) / per_node);
+  }
   o.stop_flag = stop_flag;
-  o.progress = MakeProgress(quiet, stem);
-  const scenario::SweepResult r = scenario::RunSweep(spec, o);
+  if (rank == 0) o.progress = MakeProgress(quiet, ranks > 1 ? fmt::format("{} (rank 0 of {})", stem, ranks) : stem);
+  scenario::SweepResult r;
+#ifdef RTHS_HAVE_MPI
+  if (mpi) {
+    try {
+      r = scenario::RunSweep(spec, o);
+    } catch (const std::exception& e) {
+      // The other ranks wait in the gather: end the job.
+      std::cerr << "rths: error: " << e.what() << "\n";
+      MPI_Abort(MPI_COMM_WORLD, dynamic_cast<const ConfigError*>(&e) ? 2 : 1);
+    }
+    auto parts = Gather(r, *mpi);
+    if (rank != 0) return 0;
+    r = scenario::MergeSweepResults(spec, std::move(parts));
+  } else {
+    r = scenario::RunSweep(spec, o);
+  }
+#else
+  r = scenario::RunSweep(spec, o);
+#endif
+  if (spec.generic) {
+    const nlohmann::json j = scenario::WriteSweep(out, spec, r);
+    const auto& c = j["counts"];
+    std::cout << fmt::format("{}: {} points, {} rows, {} completed; {:.2f} s wall on {} threads{}{}\n", stem,
+                             c["points"].get<int>(), c["rows"].get<int>(), c["completed"].get<int>(), r.wall_s,
+                             r.threads, ranks > 1 ? fmt::format(" over {} ranks", ranks) : "",
+                             r.stopped ? " (stopped)" : "");
+    for (const auto& m : j["outputs_missing"])
+      std::cerr << fmt::format("rths: warning: output '{}' is in no point's summary.json (empty column)\n",
+                               m.get<std::string>());
+    std::cout << "written: " << out << "/ (sweep.csv, sweep.json)\n";
+    return r.stopped ? 3 : 0;
+  }
   const nlohmann::json j = scenario::WriteSweep(out, spec, r);
   const auto& c = j["counts"];
   std::cout << fmt::format("{}: {} grid points, {} feasible, {} computed, {} converged; {:.2f} s wall on {} threads{}\n",

@@ -1,7 +1,7 @@
 rths_library(NAME scenario
   SOURCES table_reader.cc scenario.cc damper_params.cc build.cc run.cc table.cc characterization.cc
           blade_config.cc rotor_stability.cc rotor_steady_state.cc sweep.cc rotor_rtds.cc rail_hil.cc modes.cc
-  DEPS rths::hybrid rths::excitation rths::analysis rths::runtime rths::lablink rths::transfer_identification
+  DEPS rths::hybrid rths::excitation rths::matlab rths::analysis rths::runtime rths::lablink rths::transfer_identification
        tomlplusplus::tomlplusplus
        nlohmann_json::nlohmann_json)
 target_compile_definitions(rths_scenario PRIVATE RTHS_VERSION="${PROJECT_VERSION}")

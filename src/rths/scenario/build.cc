@@ -27,6 +27,7 @@
 #include "rths/excitation/record_reader.h"
 #include "rths/excitation/resample.h"
 #include "rths/excitation/synthetic.h"
+#include "rths/matlab/records.h"
 #include "rths/integrators/structural_integrator.h"
 #include "rths/scenario/damper_params.h"
 #include "rths/scenario/table_reader.h"
@@ -77,9 +78,21 @@ excitation::GroundMotion ReadExcitation(const Scenario& s, TableReader ex, TestI
   syn.CheckUnknown();
 
   const auto record = ex.OptionalString("record");
-  const auto format = ex.String("format", "auto", {"auto", "two_column", "one_column", "at2"});
+  const auto format = ex.String("format", "auto", {"auto", "two_column", "one_column", "at2", "mat"});
   const auto units_name = ex.String("units", "g", {"g", "m/s2"});
-  const auto dt = ex.OptionalNumber("dt", 1e-6, 10.0);
+  auto dt = ex.OptionalNumber("dt", 1e-6, 10.0);
+  // dt_s: the same as dt (the unit in the name, as elsewhere); not both.
+  if (auto dt_s = ex.OptionalNumber("dt_s", 1e-6, 10.0)) {
+    if (dt) ex.Fail("dt_s", "give dt or dt_s, not both");
+    dt = dt_s;
+  }
+  // format = "mat": the variables of a MATLAB .mat file (matlab/records.h).
+  const auto variable = ex.OptionalString("variable");
+  const auto time_variable = ex.OptionalString("time_variable");
+  if (format != "mat") {
+    if (variable) ex.Fail("variable", "is for format = \"mat\" only");
+    if (time_variable) ex.Fail("time_variable", "is for format = \"mat\" only");
+  }
   ex.CheckUnknown();
 
   excitation::GroundMotion gm;
@@ -106,12 +119,23 @@ excitation::GroundMotion ReadExcitation(const Scenario& s, TableReader ex, TestI
       throw ConfigError::At(s.path, "excitation.record", fmt::format("\"{}\"", *record),
                             pos == std::string::npos ? m : m.substr(pos));
     }
-    rs.format = excitation::ParseRecordFormat(format, s.path + ": excitation.format");
     rs.units = excitation::ParseAccelUnits(units_name, s.path + ": excitation.units");
     rs.dt = dt.value_or(0.0);
     rs.scale = scale;
     rs.scenario_dir = s.dir;
-    gm = excitation::ReadGroundMotion(rs);
+    if (format == "mat") {
+      matlab::MatGroundMotionSpec ms;
+      ms.path = rs.path;
+      ms.variable = variable.value_or("ag");
+      ms.time_variable = time_variable.value_or("");
+      ms.dt = rs.dt;
+      ms.units = rs.units;
+      ms.scale = scale;
+      gm = matlab::ReadGroundMotionMat(ms);
+    } else {
+      rs.format = excitation::ParseRecordFormat(format, s.path + ": excitation.format");
+      gm = excitation::ReadGroundMotion(rs);
+    }
     info.excitation_file = rs.path;
     info.excitation_description = fmt::format("{} ({} samples, dt {} s), resampled by {}", rs.path,
                                               gm.accel.size(), gm.dt, info.resample);

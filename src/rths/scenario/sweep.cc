@@ -2,15 +2,21 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <numbers>
+#include <optional>
+#include <sstream>
 #include <thread>
 
 #include "rths/core/error.h"
+#include "rths/core/random.h"
+#include "rths/scenario/build.h"
+#include "rths/scenario/run.h"
 #include "rths/runtime/signal_files.h"
 #include "rths/scenario/rotor_steady_state.h"
 #include "rths/scenario/scenario.h"
@@ -74,7 +80,287 @@ SweepPointResult Evaluate(const Scenario& s, const structures::ModalState* z0, s
 
 double Nan() { return std::numeric_limits<double>::quiet_NaN(); }
 
+// --- generic sweeps ----------------------------------------------------------------------------
+
+Scenario WithLiterals(const Scenario& base, const std::vector<std::pair<std::string, std::string>>& kv,
+                      const std::string& origin) {
+  Scenario s = base;
+  for (const auto& [k, v] : kv) {
+    ApplyOverride(s.root, k + "=" + v, origin);
+    s.overrides.push_back(k + "=" + v);
+  }
+  return s;
+}
+
+std::string Describe(const SweepPoint& p) {
+  std::string d;
+  for (const auto& [k, v] : p.overrides) d += (d.empty() ? "" : ", ") + k + " = " + v;
+  return d;
+}
+
+// A CSV cell: quoted (with doubled quotes) when it holds a comma, a quote or a line break.
+std::string CsvCell(const std::string& v) {
+  if (v.find_first_of(",\"\n\r") == std::string::npos) return v;
+  std::string q = "\"";
+  for (char c : v) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string Column(const std::string& key) {
+  auto dot = key.rfind('.');
+  return dot == std::string::npos ? key : key.substr(dot + 1);
+}
+
+// One [list] value: its TOML literal (for the override) and its CSV cell.
+std::pair<std::string, std::string> ListValue(const toml::node& n, const std::string& file, const std::string& key) {
+  if (auto v = n.as_string()) {
+    std::ostringstream lit;
+    lit << toml::value<std::string>(v->get());
+    return {lit.str(), v->get()};
+  }
+  if (auto v = n.as_integer()) return {fmt::format("{}", v->get()), fmt::format("{}", v->get())};
+  if (auto v = n.as_floating_point()) return {fmt::format("{:.17g}", v->get()), fmt::format("{:.17g}", v->get())};
+  if (auto v = n.as_boolean()) return {v->get() ? "true" : "false", v->get() ? "1" : "0"};
+  throw ConfigError::At(file, "list." + key, ShowNode(n), "list values must be numbers, strings or booleans");
+}
+
+void ReadGenericBlocks(SweepSpec& sp, const std::string& path, const toml::table* lists, const toml::table* random) {
+  using Block = std::vector<SweepPoint>;  // the assignments of one block, one entry per value
+  std::vector<Block> blocks;
+  nlohmann::json desc = nlohmann::json::object();
+  // Grid: the cross product of its axes, the first slowest.
+  if (!sp.axes.empty()) {
+    Block b(1);
+    nlohmann::json g = nlohmann::json::array();
+    for (const auto& ax : sp.axes) {
+      Block nb;
+      for (const auto& p : b)
+        for (double v : ax.values) {
+          SweepPoint q = p;
+          q.overrides.emplace_back(ax.key, Literal(v));
+          q.cells.push_back(fmt::format("{:.17g}", v));
+          nb.push_back(std::move(q));
+        }
+      b = std::move(nb);
+      sp.keys.push_back(ax.key);
+      g.push_back({{"key", ax.key}, {"from", ax.from}, {"to", ax.to}, {"points", ax.points}});
+    }
+    blocks.push_back(std::move(b));
+    desc["grid"] = g;
+  }
+  // Lists: crossed (the first slowest) or zipped.
+  if (lists && !lists->empty()) {
+    std::vector<std::pair<std::string, std::vector<std::pair<std::string, std::string>>>> axes;
+    nlohmann::json l = nlohmann::json::object();
+    for (const auto& [k, node] : *lists) {
+      const std::string key(k.str());
+      const toml::array* a = node.as_array();
+      if (!a || a->empty())
+        throw ConfigError::At(path, "list." + key, ShowNode(node), "must be a non-empty array of values, e.g. [1.0, 2.0] or [\"a\", \"b\"]");
+      std::vector<std::pair<std::string, std::string>> vals;
+      nlohmann::json shown = nlohmann::json::array();
+      for (const auto& e : *a) {
+        vals.push_back(ListValue(e, path, key));
+        shown.push_back(vals.back().second);
+      }
+      l[key] = shown;
+      axes.emplace_back(key, std::move(vals));
+      sp.keys.push_back(key);
+    }
+    Block b;
+    if (sp.list_mode == "zip") {
+      const std::size_t n = axes.front().second.size();
+      for (const auto& [key, vals] : axes)
+        if (vals.size() != n)
+          throw ConfigError::At(path, "list." + key, fmt::format("({} values)", vals.size()),
+                                fmt::format("list_mode = \"zip\" needs lists of the same length; list.{} has {}",
+                                            axes.front().first, n));
+      for (std::size_t i = 0; i < n; ++i) {
+        SweepPoint q;
+        for (const auto& [key, vals] : axes) {
+          q.overrides.emplace_back(key, vals[i].first);
+          q.cells.push_back(vals[i].second);
+        }
+        b.push_back(std::move(q));
+      }
+    } else {
+      b.resize(1);
+      for (const auto& [key, vals] : axes) {
+        Block nb;
+        for (const auto& p : b)
+          for (const auto& v : vals) {
+            SweepPoint q = p;
+            q.overrides.emplace_back(key, v.first);
+            q.cells.push_back(v.second);
+            nb.push_back(std::move(q));
+          }
+        b = std::move(nb);
+      }
+    }
+    blocks.push_back(std::move(b));
+    desc["list"] = l;
+    desc["list_mode"] = sp.list_mode;
+  }
+  // Random samples.
+  if (random) {
+    TableReader rr(random, path, "random");
+    sp.samples = static_cast<int>(rr.Integer("samples", 0, 1, 10000000));
+    if (!rr.Has("samples")) rr.Fail("samples", "is required (an integer >= 1)");
+    sp.seed = static_cast<std::uint64_t>(rr.Integer("seed", 0, 0, std::numeric_limits<std::int64_t>::max()));
+    if (!rr.Has("seed")) rr.Fail("seed", "is required (an integer >= 0: the same seed gives the same samples)");
+    struct Dist {
+      std::string key;
+      bool normal = false;
+      double a = 0, b = 0;
+    };
+    std::vector<Dist> dists;
+    nlohmann::json rd = nlohmann::json::object();
+    for (const auto& [k, node] : *random) {
+      const std::string key(k.str());
+      if (key == "samples" || key == "seed") continue;
+      const std::string where = "random.\"" + key + "\"";
+      const toml::table* t = node.as_table();
+      if (!t || t->size() != 1 || !(t->contains("uniform") || t->contains("normal")))
+        throw ConfigError::At(path, where, ShowNode(node), "must be { uniform = [a, b] } or { normal = [mean, sd] }");
+      Dist d;
+      d.key = key;
+      d.normal = t->contains("normal");
+      const char* name = d.normal ? "normal" : "uniform";
+      const toml::array* a = (*t)[name].as_array();
+      if (!a || a->size() != 2 || !(*a)[0].is_number() || !(*a)[1].is_number())
+        throw ConfigError::At(path, where + "." + name, ShowNode(*t->get(name)),
+                              d.normal ? "must be [mean, sd], two numbers" : "must be [a, b], two numbers");
+      d.a = *(*a)[0].value<double>();
+      d.b = *(*a)[1].value<double>();
+      if (!std::isfinite(d.a) || !std::isfinite(d.b) || (d.normal ? d.b < 0 : !(d.a < d.b)))
+        throw ConfigError::At(path, where + "." + name, ShowNode(*t->get(name)),
+                              d.normal ? "the standard deviation must be >= 0" : "needs a < b");
+      rd[key] = {{name, {d.a, d.b}}};
+      dists.push_back(d);
+      sp.keys.push_back(key);
+    }
+    if (dists.empty()) rr.Fail("samples", "[random] needs at least one key distribution, e.g. \"damper.c1\" = { uniform = [0.9, 1.1] }");
+    Xoshiro256StarStar rng(sp.seed);
+    Block b;
+    for (int i = 0; i < sp.samples; ++i) {
+      SweepPoint q;
+      for (const auto& d : dists) {
+        double v;
+        if (d.normal) {
+          const double u1 = rng.NextUniformOpenClosed(), u2 = rng.NextUniformOpenClosed();
+          v = d.a + d.b * std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * std::numbers::pi * u2);
+        } else {
+          v = d.a + (d.b - d.a) * rng.NextUniformOpenClosed();
+        }
+        q.overrides.emplace_back(d.key, fmt::format("{:.17g}", v));
+        q.cells.push_back(fmt::format("{:.17g}", v));
+      }
+      b.push_back(std::move(q));
+    }
+    blocks.push_back(std::move(b));
+    desc["random"] = {{"samples", sp.samples}, {"seed", sp.seed}, {"keys", rd}};
+  }
+  // The cross product of the blocks, the first slowest.
+  std::vector<SweepPoint> pts(1);
+  for (const auto& b : blocks) {
+    std::vector<SweepPoint> np;
+    np.reserve(pts.size() * b.size());
+    for (const auto& p : pts)
+      for (const auto& q : b) {
+        SweepPoint r = p;
+        r.overrides.insert(r.overrides.end(), q.overrides.begin(), q.overrides.end());
+        r.cells.insert(r.cells.end(), q.cells.begin(), q.cells.end());
+        np.push_back(std::move(r));
+      }
+    pts = std::move(np);
+  }
+  sp.points = std::move(pts);
+  for (std::size_t i = 0; i < sp.keys.size(); ++i)
+    for (std::size_t j = 0; j < sp.keys.size(); ++j)
+      if (i != j && sp.keys[i] == sp.keys[j])
+        throw ConfigError::At(path, sp.keys[i], "", "is swept twice (in [grid], [list] or [random])");
+  for (const auto& k : sp.keys) {
+    std::string c = Column(k);
+    for (const auto& o : sp.keys)
+      if (o != k && Column(o) == c) c = k;
+    sp.columns.push_back(c);
+  }
+  sp.blocks = desc;
+}
+
+// A summary.json value by path "a.b.c", a component may end in [i] (array element).
+const nlohmann::json* Lookup(const nlohmann::json& j, const std::string& path) {
+  const nlohmann::json* cur = &j;
+  std::size_t pos = 0;
+  while (pos <= path.size()) {
+    std::size_t end = path.find('.', pos);
+    if (end == std::string::npos) end = path.size();
+    std::string part = path.substr(pos, end - pos);
+    std::vector<std::size_t> idx;
+    while (!part.empty() && part.back() == ']') {
+      auto open = part.rfind('[');
+      if (open == std::string::npos) return nullptr;
+      try {
+        idx.insert(idx.begin(), std::stoul(part.substr(open + 1, part.size() - open - 2)));
+      } catch (...) {
+        return nullptr;
+      }
+      part.resize(open);
+    }
+    if (!cur->is_object() || !cur->contains(part)) return nullptr;
+    cur = &(*cur)[part];
+    for (std::size_t i : idx) {
+      if (!cur->is_array() || i >= cur->size()) return nullptr;
+      cur = &(*cur)[i];
+    }
+    pos = end + 1;
+  }
+  return cur;
+}
+
+std::string Format(const nlohmann::json& v) {
+  if (v.is_null()) return "";
+  if (v.is_boolean()) return v.get<bool>() ? "1" : "0";
+  if (v.is_number_integer()) return fmt::format("{}", v.get<long long>());
+  if (v.is_number()) return fmt::format("{:.17g}", v.get<double>());
+  if (v.is_string()) return CsvCell(v.get<std::string>());
+  return CsvCell(v.dump());
+}
+
+SweepPointResult EvaluateGeneric(const Scenario& base, const SweepSpec& sp, std::size_t i,
+                                 const std::atomic<const char*>* stop) {
+  const SweepPoint& p = sp.points[i];
+  Scenario s = WithLiterals(base, p.overrides, sp.path);
+  RunOptions ro;
+  ro.write_signals = false;
+  ro.stop_flag = stop;
+  RunResult rr;
+  try {
+    rr = RunScenario(s, ro);
+  } catch (const ConfigError& e) {
+    throw ConfigError(fmt::format("{}: point {} ({}): {}", sp.path, i, Describe(p), e.what()));
+  }
+  SweepPointResult r;
+  r.index = i;
+  r.computed = true;
+  r.exit_code = rr.exit_code;
+  r.converged = rr.exit_code == 0;
+  r.outputs = nlohmann::json::array();
+  for (const auto& o : sp.outputs) {
+    const nlohmann::json* v = Lookup(rr.summary, o);
+    r.outputs.push_back(v ? *v : nlohmann::json());
+  }
+  return r;
+}
+
 }  // namespace
+
+std::size_t SweepPointCount(const SweepSpec& sp) {
+  if (sp.generic) return sp.points.size();
+  std::size_t n = 1;
+  for (const auto& ax : sp.axes) n *= ax.values.size();
+  return n;
+}
 
 SweepSpec ReadSweep(const std::string& path) {
   SweepSpec sp;
@@ -97,13 +383,39 @@ SweepSpec ReadSweep(const std::string& path) {
     throw ConfigError::At(path, "scenario", fmt::format("\"{}\"", *scen),
                           fmt::format("scenario file not found (looked for {})", sp.scenario_path));
   sp.out = r.String("out", "");
+  const bool has_bound = r.Has("peak_force_bound");
   sp.peak_force_bound = r.Number("peak_force_bound", 1.14, 1e-6, 1e6);
+  sp.list_mode = r.String("list_mode", "cross", {"cross", "zip"});
+  const bool has_list_mode = r.Has("list_mode");
+  if (const toml::node* out = root.get("outputs")) {
+    const toml::array* a = out->as_array();
+    if (!a || a->empty())
+      throw ConfigError::At(path, "outputs", ShowNode(*out), "must be a non-empty array of summary.json paths, e.g. [\"peaks.drift_mm\"]");
+    for (const auto& e : *a) {
+      auto v = e.value<std::string>();
+      if (!e.is_string() || v->empty())
+        throw ConfigError::At(path, "outputs", ShowNode(e), "every output must be a summary.json path (a string such as \"tracking.J2_pct\")");
+      sp.outputs.push_back(*v);
+    }
+  }
+  r.Accept("outputs");
   r.Accept("grid");
+  r.Accept("list");
+  r.Accept("random");
   r.Accept("reference");
+  r.Accept("set");
   r.CheckUnknown();
   const toml::table* grid = root["grid"].as_table();
-  if (!grid || grid->empty())
-    r.Fail("grid", "is required: a table of axes, e.g. \"semi_active.p1\" = { from = -1.0, to = 1.0, points = 17 }");
+  if (root.contains("grid") && !grid) r.Fail("grid", "must be a table of axes");
+  const toml::table* lists = root["list"].as_table();
+  if (root.contains("list") && !lists) r.Fail("list", "must be a table of keys and value arrays");
+  const toml::table* random = root["random"].as_table();
+  if (root.contains("random") && !random) r.Fail("random", "must be a table: samples, seed and key distributions");
+  const bool any_axes = (grid && !grid->empty()) || (lists && !lists->empty()) || random;
+  if (!any_axes)
+    r.Fail("grid", "is required (or [list] or [random]): a table of axes, e.g. \"semi_active.p1\" = { from = -1.0, to = 1.0, points = 17 }");
+  static const toml::table kEmpty;
+  if (!grid) grid = &kEmpty;
   for (const auto& [k, node] : *grid) {
     const std::string key(k.str());
     const toml::table* t = node.as_table();
@@ -136,12 +448,58 @@ SweepSpec ReadSweep(const std::string& path) {
   } else if (root.contains("reference")) {
     r.Fail("reference", "must be a table of scenario keys and values");
   }
+  const Scenario base = LoadScenario(sp.scenario_path);
+  sp.generic = !sp.outputs.empty() || (lists && !lists->empty()) || random || !IsRotorSteadyState(base);
+  if (sp.generic) {
+    if (sp.outputs.empty())
+      r.Fail("outputs", fmt::format("is required for this sweep (the scenario's kind is \"{}\", or the file has [list] or "
+                                    "[random]): the summary.json paths to tabulate, e.g. outputs = [\"peaks.drift_mm\", "
+                                    "\"tracking.J2_pct\"]",
+                                    base.root["kind"].value_or(std::string("hybrid test"))));
+    if (!sp.reference.empty() || root.contains("reference"))
+      r.Fail("reference", "is for the rotor steady-state analysis (a sweep without outputs, [list] or [random])");
+    if (has_bound) r.Fail("peak_force_bound", "is for the rotor steady-state analysis (a sweep without outputs, [list] or [random])");
+    ReadGenericBlocks(sp, path, lists, random);
+    // [set]: fixed overrides of every point, applied before the point's own.
+    if (const toml::node* set = root.get("set")) {
+      const toml::table* t = set->as_table();
+      if (!t) r.Fail("set", "must be a table of scenario keys and values (applied to every point)");
+      std::vector<std::pair<std::string, std::string>> fixed;
+      for (const auto& [k, node] : *t) {
+        if (node.is_table())
+          throw ConfigError::At(path, "set." + std::string(k.str()), ShowNode(node), "use a dotted key (\"damper.model\" = ...) instead of a table");
+        fixed.emplace_back(std::string(k.str()), ShowNode(node));
+        for (const auto& key : sp.keys)
+          if (key == fixed.back().first)
+            throw ConfigError::At(path, "set." + key, ShowNode(node), "is also swept");
+      }
+      for (auto& p : sp.points) p.overrides.insert(p.overrides.begin(), fixed.begin(), fixed.end());
+      nlohmann::json fj = nlohmann::json::object();
+      for (const auto& [k, v] : fixed) fj[k] = v;
+      sp.blocks["set"] = fj;
+    }
+    for (const auto& ax : sp.axes)
+      for (const auto& other : sp.axes)
+        if (&other != &ax && other.key == ax.key) throw ConfigError::At(path, "grid." + ax.key, "", "appears twice");
+    // The first point must build: its keys are keys the scenario reads.
+    if (IsHybridKind(base) && !sp.points.empty()) {
+      try {
+        BuildTest(WithLiterals(base, sp.points.front().overrides, path));
+      } catch (const ConfigError& e) {
+        throw ConfigError(fmt::format("{}: the first point ({}) is not valid for the scenario: {}", path,
+                                      Describe(sp.points.front()), e.what()));
+      }
+    }
+    return sp;
+  }
+  if (has_list_mode) r.Fail("list_mode", "is for sweeps with a [list] table");
+  if (root.contains("set")) r.Fail("set", "is for generic sweeps (with outputs); the rotor analysis takes [reference]");
   // Every key must be one the scenario reads: build the scenario with the reference and with
   // each axis at its first value.
-  const Scenario base = LoadScenario(sp.scenario_path);
   if (!IsRotorSteadyState(base))
     throw ConfigError::At(path, "scenario", fmt::format("\"{}\"", *scen),
                           "rths sweep runs scenarios of kind = \"rotor_steady_state\"");
+  if (sp.axes.empty()) r.Fail("grid", "is required: a table of axes, e.g. \"semi_active.p1\" = { from = -1.0, to = 1.0, points = 17 }");
   auto check = [&](const std::string& what, const std::vector<std::pair<std::string, double>>& kv) {
     try {
       BuildRotorSteadyState(WithOverrides(base, kv, path + " (" + what + ")"));
@@ -159,72 +517,47 @@ SweepSpec ReadSweep(const std::string& path) {
   return sp;
 }
 
-SweepResult RunSweep(const SweepSpec& sp, const SweepOptions& o) {
-  SweepResult res;
-  const auto t0 = std::chrono::steady_clock::now();
-  const Scenario base = LoadScenario(sp.scenario_path);
-  // Reference first, from rest; its converged state starts every grid point.
-  structures::ModalState z_ref = structures::ModalState::Zero();
-  res.reference = Evaluate(WithOverrides(base, sp.reference, sp.path), nullptr, &z_ref, o.stop_flag);
-  std::size_t n = 1;
-  for (const auto& ax : sp.axes) n *= ax.values.size();
-  res.points.resize(n);
-  std::vector<char> done(n, 0);
+namespace {
+
+// Runs eval(i) for this rank's points on a pool of threads; returns the results in sweep order
+// (points cut short by the stop flag are left out) and whether all of them ran.
+template <typename Eval>
+std::vector<SweepPointResult> RunPoints(std::size_t n, const SweepOptions& o, int* threads_used, bool* stopped,
+                                        Eval eval) {
+  std::vector<std::size_t> mine;
+  const int ranks = std::max(1, o.ranks);
+  for (std::size_t i = 0; i < n; ++i)
+    if (static_cast<int>(i % ranks) == o.rank) mine.push_back(i);
+  const std::size_t m = mine.size();
+  std::vector<SweepPointResult> out(m);
+  std::vector<char> done(m, 0);
   int threads = o.threads > 0 ? o.threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = static_cast<int>(std::min<std::size_t>(threads, n));
-  res.threads = threads;
+  threads = static_cast<int>(std::max<std::size_t>(1, std::min<std::size_t>(threads, m)));
+  *threads_used = threads;
   std::atomic<std::size_t> next{0}, finished{0};
-  std::mutex progress_mutex;
+  std::mutex progress_mutex, error_mutex;
   std::exception_ptr error;
-  std::mutex error_mutex;
   auto worker = [&] {
     while (true) {
       if (o.stop_flag && o.stop_flag->load()) return;
-      const std::size_t i = next.fetch_add(1);
-      if (i >= n) return;
-      std::vector<std::pair<std::string, double>> kv = sp.reference;
-      std::vector<double> values(sp.axes.size());
-      std::size_t rem = i;
-      for (std::size_t a = sp.axes.size(); a-- > 0;) {
-        values[a] = sp.axes[a].values[rem % sp.axes[a].values.size()];
-        rem /= sp.axes[a].values.size();
-      }
-      for (std::size_t a = 0; a < sp.axes.size(); ++a) kv.emplace_back(sp.axes[a].key, values[a]);
-      // The reference itself, when it is a grid point, is not run twice (its row is exactly 1).
-      bool is_reference = true;
-      for (std::size_t a = 0; a < sp.axes.size(); ++a) {
-        bool same = false;
-        for (const auto& [k, v] : sp.reference) same = same || (k == sp.axes[a].key && v == values[a]);
-        is_reference = is_reference && same;
-      }
-      if (is_reference && sp.reference.size() == sp.axes.size()) {
-        res.points[i] = res.reference;
-        res.points[i].values = values;
-        done[i] = 1;
-        const std::size_t f = ++finished;
-        if (o.progress) {
-          std::lock_guard<std::mutex> l(progress_mutex);
-          o.progress(static_cast<double>(f) / n);
-        }
-        continue;
-      }
+      const std::size_t j = next.fetch_add(1);
+      if (j >= m) return;
       try {
-        SweepPointResult r = Evaluate(WithOverrides(base, kv, sp.path), &z_ref, nullptr, o.stop_flag);
-        r.values = values;
-        // A point cut short by the stop flag is not a result.
-        if (o.stop_flag && o.stop_flag->load() && r.computed && !r.converged) return;
-        res.points[i] = std::move(r);
-        done[i] = 1;
+        std::optional<SweepPointResult> r = eval(mine[j]);
+        if (!r) return;  // cut short by the stop flag
+        r->index = mine[j];
+        out[j] = std::move(*r);
+        done[j] = 1;
       } catch (...) {
         std::lock_guard<std::mutex> l(error_mutex);
         if (!error) error = std::current_exception();
-        next.store(n);
+        next.store(m);
         return;
       }
       const std::size_t f = ++finished;
       if (o.progress) {
         std::lock_guard<std::mutex> l(progress_mutex);
-        o.progress(static_cast<double>(f) / n);
+        o.progress(static_cast<double>(f) / m);
       }
     }
   };
@@ -232,20 +565,199 @@ SweepResult RunSweep(const SweepSpec& sp, const SweepOptions& o) {
   for (int t = 0; t < threads; ++t) pool.emplace_back(worker);
   for (auto& t : pool) t.join();
   if (error) std::rethrow_exception(error);
-  // Keep the rows done, in grid order.
   std::vector<SweepPointResult> kept;
-  for (std::size_t i = 0; i < n; ++i)
-    if (done[i]) kept.push_back(std::move(res.points[i]));
-  res.stopped = kept.size() < n;
-  res.points = std::move(kept);
+  for (std::size_t j = 0; j < m; ++j)
+    if (done[j]) kept.push_back(std::move(out[j]));
+  *stopped = kept.size() < m;
+  return kept;
+}
+
+}  // namespace
+
+SweepResult RunSweep(const SweepSpec& sp, const SweepOptions& o) {
+  SweepResult res;
+  const auto t0 = std::chrono::steady_clock::now();
+  const Scenario base = LoadScenario(sp.scenario_path);
+  if (sp.generic) {
+    res.points = RunPoints(sp.points.size(), o, &res.threads, &res.stopped,
+                           [&](std::size_t i) -> std::optional<SweepPointResult> {
+                             SweepPointResult r = EvaluateGeneric(base, sp, i, o.stop_flag);
+                             if (o.stop_flag && o.stop_flag->load()) return std::nullopt;
+                             return r;
+                           });
+    res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return res;
+  }
+  // Reference first, from rest; its converged state starts every grid point.
+  structures::ModalState z_ref = structures::ModalState::Zero();
+  res.reference = Evaluate(WithOverrides(base, sp.reference, sp.path), nullptr, &z_ref, o.stop_flag);
+  const std::size_t n = SweepPointCount(sp);
+  res.points = RunPoints(n, o, &res.threads, &res.stopped, [&](std::size_t i) -> std::optional<SweepPointResult> {
+    std::vector<std::pair<std::string, double>> kv = sp.reference;
+    std::vector<double> values(sp.axes.size());
+    std::size_t rem = i;
+    for (std::size_t a = sp.axes.size(); a-- > 0;) {
+      values[a] = sp.axes[a].values[rem % sp.axes[a].values.size()];
+      rem /= sp.axes[a].values.size();
+    }
+    for (std::size_t a = 0; a < sp.axes.size(); ++a) kv.emplace_back(sp.axes[a].key, values[a]);
+    // The reference itself, when it is a grid point, is not run twice (its row is exactly 1).
+    bool is_reference = true;
+    for (std::size_t a = 0; a < sp.axes.size(); ++a) {
+      bool same = false;
+      for (const auto& [k, v] : sp.reference) same = same || (k == sp.axes[a].key && v == values[a]);
+      is_reference = is_reference && same;
+    }
+    if (is_reference && sp.reference.size() == sp.axes.size()) {
+      SweepPointResult r = res.reference;
+      r.values = values;
+      return r;
+    }
+    SweepPointResult r = Evaluate(WithOverrides(base, kv, sp.path), &z_ref, nullptr, o.stop_flag);
+    r.values = values;
+    // A point cut short by the stop flag is not a result.
+    if (o.stop_flag && o.stop_flag->load() && r.computed && !r.converged) return std::nullopt;
+    return r;
+  });
   res.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return res;
+}
+
+namespace {
+
+nlohmann::json WriteGenericSweep(const std::string& dir, const SweepSpec& sp, const SweepResult& r) {
+  // Width of each output: the longest array among the rows (1 for scalars).
+  std::vector<std::size_t> width(sp.outputs.size(), 1);
+  std::vector<bool> is_array(sp.outputs.size(), false);
+  std::vector<int> present(sp.outputs.size(), 0);
+  for (const auto& p : r.points)
+    for (std::size_t o = 0; o < sp.outputs.size() && o < p.outputs.size(); ++o) {
+      const auto& v = p.outputs[o];
+      if (!v.is_null()) ++present[o];
+      if (v.is_array()) {
+        is_array[o] = true;
+        width[o] = std::max<std::size_t>(width[o], v.size());
+      }
+    }
+  const std::string path = (fs::path(dir) / "sweep.csv").string();
+  std::ofstream f(path);
+  f << "point";
+  for (const auto& c : sp.columns) f << "," << CsvCell(c);
+  for (std::size_t o = 0; o < sp.outputs.size(); ++o) {
+    if (!is_array[o]) {
+      f << "," << CsvCell(sp.outputs[o]);
+    } else {
+      for (std::size_t e = 0; e < width[o]; ++e) f << "," << CsvCell(fmt::format("{}[{}]", sp.outputs[o], e));
+    }
+  }
+  f << ",exit_code\n";
+  for (const auto& p : r.points) {
+    f << p.index;
+    for (const auto& c : sp.points[p.index].cells) f << "," << CsvCell(c);
+    for (std::size_t o = 0; o < sp.outputs.size(); ++o) {
+      const nlohmann::json v = o < p.outputs.size() ? p.outputs[o] : nlohmann::json();
+      if (!is_array[o]) {
+        f << "," << Format(v);
+      } else {
+        for (std::size_t e = 0; e < width[o]; ++e)
+          f << "," << (v.is_array() && e < v.size() ? Format(v[e]) : v.is_array() || e ? "" : Format(v));
+      }
+    }
+    f << "," << p.exit_code << "\n";
+  }
+  f.close();
+  if (!f) throw std::runtime_error(fmt::format("{}: error writing the sweep table", path));
+  nlohmann::json j;
+  j["sweep_file"] = sp.path;
+  j["scenario_file"] = sp.scenario_path;
+  j["blocks"] = sp.blocks;
+  j["keys"] = sp.keys;
+  j["columns"] = sp.columns;
+  j["outputs"] = sp.outputs;
+  nlohmann::json missing = nlohmann::json::array();
+  for (std::size_t o = 0; o < sp.outputs.size(); ++o)
+    if (present[o] == 0 && !r.points.empty()) missing.push_back(sp.outputs[o]);
+  j["outputs_missing"] = missing;
+  int completed = 0;
+  for (const auto& p : r.points) completed += p.exit_code == 0;
+  j["counts"] = {{"points", sp.points.size()}, {"rows", r.points.size()}, {"completed", completed}};
+  j["timing"] = {{"wall_s", r.wall_s}, {"threads", r.threads}};
+  j["stopped"] = r.stopped;
+  std::ofstream(fs::path(dir) / "sweep.json") << j.dump(2) << "\n";
+  return j;
+}
+
+}  // namespace
+
+nlohmann::json SweepPointsToJson(const SweepResult& r) {
+  auto point = [](const SweepPointResult& p) {
+    return nlohmann::json{{"index", p.index},           {"values", p.values},
+                          {"feasible", p.feasible},     {"computed", p.computed},
+                          {"converged", p.converged},   {"revolutions", p.revolutions},
+                          {"residual", p.residual},     {"jxy", p.jxy},
+                          {"peak_force", p.peak_force}, {"min_opening", p.min_opening},
+                          {"hub5", p.hub5},             {"z_r", p.z_r},
+                          {"psi", p.psi},               {"force", p.force},
+                          {"piston_velocity", p.piston_velocity}, {"opening", p.opening},
+                          {"outputs", p.outputs},       {"exit_code", p.exit_code}};
+  };
+  nlohmann::json pts = nlohmann::json::array();
+  for (const auto& p : r.points) pts.push_back(point(p));
+  return {{"reference", point(r.reference)}, {"points", pts}, {"stopped", r.stopped},
+          {"wall_s", r.wall_s}, {"threads", r.threads}};
+}
+
+void SweepPointsFromJson(const nlohmann::json& j, SweepResult& r) {
+  auto point = [](const nlohmann::json& q) {
+    SweepPointResult p;
+    p.index = q.at("index").get<std::size_t>();
+    p.values = q.at("values").get<std::vector<double>>();
+    p.feasible = q.at("feasible").get<bool>();
+    p.computed = q.at("computed").get<bool>();
+    p.converged = q.at("converged").get<bool>();
+    p.revolutions = q.at("revolutions").get<int>();
+    p.residual = q.at("residual").get<double>();
+    p.jxy = q.at("jxy").get<double>();
+    p.peak_force = q.at("peak_force").get<double>();
+    p.min_opening = q.at("min_opening").get<double>();
+    for (int l = 0; l < 6; ++l) p.hub5[l] = q.at("hub5").at(l).get<double>();
+    for (int l = 0; l < 4; ++l) p.z_r[l] = q.at("z_r").at(l).get<double>();
+    p.psi = q.at("psi").get<std::vector<double>>();
+    p.force = q.at("force").get<std::vector<double>>();
+    p.piston_velocity = q.at("piston_velocity").get<std::vector<double>>();
+    p.opening = q.at("opening").get<std::vector<double>>();
+    p.outputs = q.at("outputs");
+    p.exit_code = q.at("exit_code").get<int>();
+    return p;
+  };
+  r.reference = point(j.at("reference"));
+  r.points.clear();
+  for (const auto& q : j.at("points")) r.points.push_back(point(q));
+  r.stopped = j.at("stopped").get<bool>();
+  r.wall_s = j.at("wall_s").get<double>();
+  r.threads = j.at("threads").get<int>();
+}
+
+SweepResult MergeSweepResults(const SweepSpec& sp, std::vector<SweepResult> parts) {
+  SweepResult m;
+  if (parts.empty()) return m;
+  m.reference = parts.front().reference;
+  m.threads = 0;
+  for (auto& p : parts) {
+    m.wall_s = std::max(m.wall_s, p.wall_s);
+    m.threads += p.threads;
+    for (auto& q : p.points) m.points.push_back(std::move(q));
+  }
+  std::sort(m.points.begin(), m.points.end(), [](const auto& a, const auto& b) { return a.index < b.index; });
+  m.stopped = m.points.size() < SweepPointCount(sp);
+  return m;
 }
 
 nlohmann::json WriteSweep(const std::string& dir, const SweepSpec& sp, const SweepResult& r) {
   std::error_code ec;
   fs::create_directories(dir, ec);
   if (ec) throw std::runtime_error(fmt::format("{}: cannot create the output directory: {}", dir, ec.message()));
+  if (sp.generic) return WriteGenericSweep(dir, sp, r);
   const SweepPointResult& ref = r.reference;
   auto norm = [](double v, double ref_v) { return ref_v != 0 ? v / ref_v : Nan(); };
   // sweep.csv

@@ -33,11 +33,42 @@
 //      damper force: the seed's "reduced performance" case; when no feasible point has F_peak,N < 1,
 //      the point with J_XY,N > 1 of least F_peak,N),
 // with their azimuth histories of F_D, v_P and x_V normalized by N's max |·| (seed 001 Fig. 12).
+//
+// Generic sweeps (any kind `rths run` runs: the building benchmark, characterization, rail HIL,
+// rotor RTDS, rotor steady state), chosen when the file has `outputs`, a [list] or a [random]
+// table, or the scenario is not a rotor steady state:
+//   scenario = "building_mr_benchmark.toml"
+//   outputs = ["peaks.drift_mm", "tracking.J2_pct"]   # summary.json paths: the sweep.csv columns;
+//                                                     # a component may index an array: "a.b[0]"
+//   list_mode = "cross"                               # or "zip" (how the [list] axes combine)
+//   [grid]                                            # as above: from/to/points, crossed
+//   "damper.c1" = { from = 1.0, to = 2.0, points = 3 }
+//   [list]                                            # explicit values (numbers, strings, booleans)
+//   control = ["passive_off", "passive_on"]
+//   setup = ["sim", "lehigh"]
+//   [random]                                          # seeded samples, for tolerance bands
+//   samples = 20
+//   seed = 1
+//   "damper.c1" = { uniform = [a, b] }                # or { normal = [mean, sd] }
+// Points: the cross product of the blocks grid × list × random, the grid slowest and the random
+// samples fastest; within the grid the first axis is slowest; lists "cross": the first list is
+// slowest, "zip": the i-th values of every list together (all lists of the same length). Random
+// values: one xoshiro256** stream (core/random.h) seeded with `seed`, drawn sample by sample and,
+// within a sample, key by key in file order; uniform: a + (b − a) u, normal: mean + sd ·
+// sqrt(−2 ln u1) cos(2π u2), u ∈ (0, 1]. The samples are the same for every grid/list point.
+// sweep.csv: point (0-based), one column per key (its last component; the whole key when two
+// keys share it), then the outputs (an array output becomes the columns name[0], name[1], ...;
+// as many as the longest array of any row), then exit_code (0 completed, 3 stopped abnormally).
+// Numbers with 17 significant digits, booleans 1/0, strings as they are (quoted when they hold a
+// comma or a quote); a path a summary does not have is an empty cell.
+// Every point runs from the same scenario with its own overrides, so the rows are independent
+// of the thread count, of the order and of the MPI rank that computed them.
 #pragma once
 
 #include <nlohmann/json.hpp>
 
 #include <atomic>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -52,6 +83,12 @@ struct SweepAxis {
   std::vector<double> values;
 };
 
+// A generic point: the overrides (key, TOML literal) and the CSV cells of its keys.
+struct SweepPoint {
+  std::vector<std::pair<std::string, std::string>> overrides;
+  std::vector<std::string> cells;
+};
+
 struct SweepSpec {
   std::string path;           // the sweep file as given
   std::string scenario_path;  // resolved
@@ -59,6 +96,17 @@ struct SweepSpec {
   double peak_force_bound = 1.14;
   std::vector<SweepAxis> axes;
   std::vector<std::pair<std::string, double>> reference;
+
+  // Generic sweeps (see the header comment).
+  bool generic = false;
+  std::vector<std::string> outputs;
+  std::string list_mode = "cross";
+  int samples = 0;
+  std::uint64_t seed = 0;
+  nlohmann::json blocks;              // the grid, list and random definitions (sweep.json)
+  std::vector<std::string> keys;      // the swept keys, in column order
+  std::vector<std::string> columns;   // their CSV columns
+  std::vector<SweepPoint> points;     // every point, in sweep order
 };
 
 // Reads and checks a sweep file: unknown keys, points < 2, from >= to, a missing scenario, and a
@@ -66,6 +114,9 @@ struct SweepSpec {
 SweepSpec ReadSweep(const std::string& path);
 
 struct SweepPointResult {
+  std::size_t index = 0;       // position in the sweep (grid order, or SweepSpec::points)
+  nlohmann::json outputs;      // generic: one value per SweepSpec::outputs (null: not in the summary)
+  int exit_code = 0;           // generic: the run's exit status
   std::vector<double> values;  // one per axis
   bool feasible = false;
   bool computed = false;
@@ -82,6 +133,8 @@ struct SweepOptions {
   int threads = 0;  // 0: all hardware threads
   std::function<void(double)> progress;                 // fraction of points done (any thread, serialized)
   const std::atomic<const char*>* stop_flag = nullptr;  // non-null value: stop after the running points
+  // Distributed runs (MPI): this process computes the points i with i % ranks == rank only.
+  int rank = 0, ranks = 1;
 };
 
 struct SweepResult {
@@ -92,7 +145,19 @@ struct SweepResult {
   int threads = 1;
 };
 
+// Runs the points of this rank (all of them when ranks = 1). The result holds the points this
+// rank computed, in sweep order; `stopped` is set when some of its points were not run.
 SweepResult RunSweep(const SweepSpec& spec, const SweepOptions& o);
+
+// The number of points of the sweep (all ranks).
+std::size_t SweepPointCount(const SweepSpec& spec);
+
+// Points as JSON, exactly (doubles round-trip), for gathering the ranks' results on one rank,
+// and back. MergeSweepResults puts the points of every part in sweep order (the first part's
+// reference is kept) and sets `stopped` when points are missing.
+nlohmann::json SweepPointsToJson(const SweepResult& r);
+void SweepPointsFromJson(const nlohmann::json& j, SweepResult& r);
+SweepResult MergeSweepResults(const SweepSpec& spec, std::vector<SweepResult> parts);
 
 // Writes DIR/sweep.csv, DIR/sweep.json and DIR/points.h5; returns the sweep.json content.
 nlohmann::json WriteSweep(const std::string& dir, const SweepSpec& spec, const SweepResult& r);
