@@ -20,6 +20,9 @@
 #include "rths/scenario/sweep.h"
 
 #ifdef RTHS_HAVE_MPI
+// The C API only (OpenMPI's deprecated C++ bindings need their own library).
+#define OMPI_SKIP_MPICXX 1
+#define MPICH_SKIP_MPICXX 1
 #include <mpi.h>
 #endif
 

@@ -72,7 +72,7 @@ def test_export_mat_matches_signals_h5(tmp_path, records):
             data = f["signals"][c][()]
             n = len(data)
             assert m[c].shape == (n, 1), c  # rths channel names are valid MATLAB names
-            assert np.array_equal(m[c][:, 0], data), c
+            assert np.array_equal(m[c][:, 0], data, equal_nan=True), c
             unit = f["signals"][c].attrs["unit"]
             unit = unit.decode() if isinstance(unit, bytes) else str(unit)
             got = m["units"][0, 0].__dict__[c]

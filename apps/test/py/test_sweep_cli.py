@@ -128,7 +128,7 @@ def test_two_mpi_ranks_give_the_same_table(sweep_file, threaded, tmp_path):
 
 
 @pytest.mark.parametrize("text,expected", [
-    ('[list]\ncontrol = ["passive_off"]\n', "outputs' is required for this sweep"),
+    ('[list]\ncontrol = ["passive_off"]\n', "key 'outputs': is required for this sweep"),
     ('outputs = ["peaks.drift_mm"]\n[list]\ncontrol = []\n', "list.control"),
     ('outputs = ["peaks.drift_mm"]\nlist_mode = "zip"\n[list]\ncontrol = ["passive_off"]\nsetup = ["sim", "lehigh"]\n',
      'list_mode = "zip" needs lists of the same length'),

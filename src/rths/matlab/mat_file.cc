@@ -354,11 +354,26 @@ ExportInfo WriteRunMat(const std::string& out, const RunSignals& run, const nloh
       throw std::runtime_error(fmt::format("{}: channel {} has {} samples, others {}", out, c.name, c.data.size(), n));
   info.samples = n;
   info.channels = run.signals.size();
+  // t: the recording's own time channel "t" when it has one, else k / rate_hz.
+  const MatChannel* time_channel = nullptr;
+  for (const auto& c : run.signals)
+    if (c.name == "t") time_channel = &c;
   std::vector<double> t(n);
   for (std::size_t k = 0; k < n; ++k) t[k] = run.rate_hz > 0 ? static_cast<double>(k) / run.rate_hz : static_cast<double>(k);
-  write(DoubleVar("t", n, 1, t.data()), "t");
+  write(DoubleVar("t", n, 1, time_channel ? time_channel->data.data() : t.data()), "t");
   std::vector<std::pair<std::string, matvar_t*>> units, descriptions, channels;
+  if (!time_channel) {
+    units.emplace_back("t", CharVar(nullptr, "s"));
+    descriptions.emplace_back("t", CharVar(nullptr, "time"));
+    channels.emplace_back("t", CharVar(nullptr, ""));
+  }
   for (const auto& c : run.signals) {
+    if (&c == time_channel) {
+      units.emplace_back("t", CharVar(nullptr, c.unit));
+      descriptions.emplace_back("t", CharVar(nullptr, c.description));
+      channels.emplace_back("t", CharVar(nullptr, c.name));
+      continue;
+    }
     const std::string mn = MatlabName(c.name, &taken);
     if (mn != c.name) info.renamed[c.name] = mn;
     write(DoubleVar(mn.c_str(), n, 1, c.data.data()), mn);

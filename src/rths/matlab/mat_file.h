@@ -3,7 +3,8 @@
 // Writing (ExportRunToMat, `rths export --mat DIR`): a run directory (signals.h5 + summary.json)
 // becomes one MAT v5 file (zlib-compressed, the layout MATLAB calls -v7, read by MATLAB, Octave
 // and scipy.io.loadmat; v7.3 is HDF5 and scipy cannot read it):
-//   t                 N×1 double, s: sample k at k / rate_hz (signals.h5 attribute rate_hz)
+//   t                 N×1 double, s: the recording's channel "t" when it has one (every rths run
+//                     records it), else sample k at k / rate_hz (signals.h5 attribute rate_hz)
 //   <channel>         N×1 double per channel of /signals, named MatlabName(channel)
 //   units             struct, one char field per channel (the channel's unit)
 //   descriptions      struct, one char field per channel

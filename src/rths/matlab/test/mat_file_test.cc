@@ -99,7 +99,7 @@ assert np.array_equal(m["t"][:, 0], k / 100.0)
 assert m["x_1"].shape == (n, 1) and np.max(np.abs(m["x_1"][:, 0] - np.sin(0.1 * k))) <= 4.5e-16  # libm vs numpy sin: 1 ulp
 assert m["F_damper"].shape == (n, 1) and np.array_equal(m["F_damper"][:, 0], 1e3 * k - 0.5)
 u = m["units"][0, 0]
-assert str(u.x_1[0]) == "m" and str(u.F_damper[0]) == "N", (u.x_1, u.F_damper)
+assert str(u.x_1[0]) == "m" and str(u.F_damper[0]) == "N" and str(u.t[0]) == "s", (u.x_1, u.F_damper)
 assert str(m["descriptions"][0, 0].x_1[0]) == "storey 1 displacement"
 assert str(m["channels"][0, 0].F_damper[0]) == "F.damper"
 assert m["realtime"][0, 0].latency_us.shape == (n, 1)
