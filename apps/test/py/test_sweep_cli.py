@@ -144,3 +144,23 @@ def test_bad_sweep_files_exit_2(tmp_path, text, expected):
     r = rths("sweep", str(f), "--out", str(tmp_path / "out"), "--quiet")
     assert r.returncode == 2, r.stderr
     assert str(f) in r.stderr and expected in r.stderr, r.stderr
+
+
+@pytest.mark.skipif(MPIRUN is None, reason="mpirun (openmpi-bin) is not installed")
+def test_rotor_analysis_under_two_ranks_equals_threads(tmp_path):
+    f = tmp_path / "rotor.toml"
+    f.write_text(f'scenario = "{os.path.join(SRC, "scenarios", "rotor_semi_active_sweep.toml")}"\n'
+                 '[grid]\n"semi_active.p1" = { from = -1.0, to = 1.0, points = 3 }\n'
+                 '"semi_active.p2" = { from = -1.0, to = 1.0, points = 3 }\n'
+                 '[reference]\n"semi_active.p1" = 0.0\n"semi_active.p2" = 0.0\n')
+    r = rths("sweep", str(f), "--out", str(tmp_path / "t"), "--threads", "2", "--quiet", "--no-plots")
+    assert r.returncode == 0, r.stderr
+    env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1",
+               OMPI_MCA_btl="self,tcp", OMPI_MCA_btl_tcp_if_include="lo", OMPI_MCA_oob_tcp_if_include="lo")
+    r = subprocess.run([MPIRUN, "-n", "2", "--oversubscribe", RTHS, "sweep", str(f), "--out", str(tmp_path / "m"),
+                        "--threads", "1", "--quiet", "--no-plots"], capture_output=True, text=True, timeout=120, env=env)
+    assert r.returncode == 0, r.stdout + r.stderr
+    assert (tmp_path / "m" / "sweep.csv").read_bytes() == (tmp_path / "t" / "sweep.csv").read_bytes()
+    a, b = (json.loads((tmp_path / d / "sweep.json").read_text()) for d in ("t", "m"))
+    a.pop("timing"), b.pop("timing")
+    assert a == b
