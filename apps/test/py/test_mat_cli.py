@@ -112,3 +112,25 @@ def test_not_a_mat_file_and_export_errors_exit_2(tmp_path, records):
     (tmp_path / "empty").mkdir()
     r = rths("export", "--mat", str(tmp_path / "empty"))
     assert r.returncode == 2 and "signals.h5: no such file" in r.stderr, r.stderr
+
+
+def test_characterization_imposes_a_mat_displacement_record(tmp_path):
+    dt, A, f, c = 1e-3, 0.01, 2.0, 1000.0
+    t = dt * np.arange(1501)
+    scipy.io.savemat(tmp_path / "motion.mat", {"x": A * np.sin(2 * np.pi * f * t), "t": t})
+    scen = tmp_path / "rec.toml"
+    scen.write_text(f'name = "rec"\nkind = "characterization"\nrate_hz = 1000.0\nmotion = "record"\n'
+                    f'record = "{tmp_path / "motion.mat"}"\nvariable = "x"\ntime_variable = "t"\n'
+                    '[damper]\nmodel = "linear_viscous"\nc_N_s_per_m = 1000.0\n')
+    r = rths("run", str(scen), "--quiet", "--out", str(tmp_path / "out"))
+    assert r.returncode == 0, r.stderr
+    s = json.loads((tmp_path / "out" / "summary.json").read_text())
+    assert s["motion"]["type"] == "record" and s["motion"]["samples"] == 1501
+    assert abs(s["duration_s"] - 1.5) < 1e-9
+    # F = c v with v the slope of each interval: c A ω to O((ω dt)²).
+    assert abs(s["peaks"]["damper_force_N"] - c * A * 2 * np.pi * f) < 1e-3 * c * A * 2 * np.pi * f
+    with h5py.File(tmp_path / "out" / "signals.h5") as h:
+        assert np.allclose(h["signals"]["xm"][()], A * np.sin(2 * np.pi * f * t), atol=1e-12)
+    scen.write_text(scen.read_text().replace('variable = "x"', 'variable = "disp"'))
+    r = rths("run", str(scen), "--quiet", "--out", str(tmp_path / "bad"))
+    assert r.returncode == 2 and "variable 'disp'" in r.stderr and "the file holds: x (double 1x1501)" in r.stderr, r.stderr

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -14,6 +15,8 @@
 #include "rths/core/time.h"
 #include "rths/core/units.h"
 #include "rths/dampers/bmm_damper.h"
+#include "rths/excitation/record_reader.h"
+#include "rths/matlab/mat_file.h"
 #include "rths/runtime/signal_files.h"
 #include "rths/scenario/build.h"
 #include "rths/scenario/table_reader.h"
@@ -39,8 +42,49 @@ RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
   double f = 0.0, X = 0.0, command = 0.0, settle = 0.5;
   int cycles = 0, ramp = 0;
   std::optional<double> temperature;
-  if (flat) {
-    triangular = r.String("motion", "sine", {"triangular", "sine"}) == "triangular";
+  // motion = "record": a displacement record (m) from a MATLAB .mat file (matlab/mat_file.h),
+  // imposed by linear interpolation (velocity: the slope of each sample interval).
+  std::vector<double> rec_t, rec_x;
+  std::string rec_file, rec_var;
+  const bool is_record = flat && s.root["motion"].value<std::string>() == std::optional<std::string>("record");
+  if (is_record) {
+    r.String("motion", "record", {"triangular", "sine", "record"});
+    auto file = r.OptionalString("record");
+    if (!file) r.Fail("record", "is required for motion = \"record\": a .mat file with the displacement (m)");
+    try {
+      rec_file = excitation::FindDataFile(*file, s.dir).string();
+    } catch (const ConfigError& e) {
+      std::string m = e.what();
+      auto pos = m.find("data file not found");
+      throw ConfigError::At(s.path, "record", fmt::format("\"{}\"", *file), pos == std::string::npos ? m : m.substr(pos));
+    }
+    rec_var = r.String("variable", "x");
+    const auto tvar = r.OptionalString("time_variable");
+    const auto dt = r.OptionalNumber("dt_s", 1e-9, 10.0);
+    if (tvar.has_value() == dt.has_value())
+      r.Fail(dt ? "time_variable" : "dt_s", "give exactly one of dt_s and time_variable for motion = \"record\"");
+    matlab::MatFile mf(rec_file);
+    rec_x = mf.Vector(rec_var, "variable, displacement in m", 2,
+                      "expected an N×1 displacement with dt_s or time_variable");
+    if (tvar) {
+      rec_t = mf.Vector(*tvar, "time_variable, s", 2);
+      if (rec_t.size() != rec_x.size())
+        mf.Fail(*tvar, "time_variable, s", fmt::format("has {} element(s) but '{}' has {}", rec_t.size(), rec_var, rec_x.size()));
+      for (std::size_t k = 1; k < rec_t.size(); ++k)
+        if (!(rec_t[k] > rec_t[k - 1]))
+          mf.Fail(*tvar, "time_variable, s", fmt::format("is not strictly increasing at element {}", k + 1));
+      const double t0 = rec_t.front();
+      for (double& t : rec_t) t -= t0;
+    } else {
+      for (std::size_t k = 0; k < rec_x.size(); ++k) rec_t.push_back(static_cast<double>(k) * *dt);
+    }
+    for (double x : rec_x) X = std::max(X, std::abs(x));
+    f = 1.0 / rec_t.back();
+    cycles = 1;
+    command = r.Number("current_A", 0.0, -100.0, 100.0);
+    temperature = r.OptionalNumber("temperature_C", -60.0, 200.0);
+  } else if (flat) {
+    triangular = r.String("motion", "sine", {"triangular", "sine", "record"}) == "triangular";
     X = r.RequiredNumber("amplitude_m", 1e-9, 10.0);
     // Exactly one of velocity_m_s (triangular: the constant speed; sine: the peak velocity) and
     // frequency_hz.
@@ -97,6 +141,13 @@ RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
   const double t_ramp = ramp / f;
   const double period = 1.0 / f;
   auto motion = [&](double t) {
+    if (is_record) {
+      const auto it = std::upper_bound(rec_t.begin(), rec_t.end(), t);
+      const std::size_t b = std::clamp<std::size_t>(static_cast<std::size_t>(it - rec_t.begin()), 1, rec_t.size() - 1);
+      const double h = rec_t[b] - rec_t[b - 1], v = (rec_x[b] - rec_x[b - 1]) / h;
+      const double s01 = std::clamp((t - rec_t[b - 1]) / h, 0.0, 1.0);
+      return Motion{rec_x[b - 1] + s01 * (rec_x[b] - rec_x[b - 1]), v, 0.0};
+    }
     if (triangular) {
       // x = X tri(t/T): 0 → X over T/4, → −X at 3T/4, → 0 at T; v = ±4 X f.
       const double ph = t * f - std::floor(t * f);
@@ -150,7 +201,7 @@ RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
   // trapezoid rule on the recorded power, the partial first interval interpolated linearly (the
   // window need not start on a sample). Exact to O(h²), spectrally accurate for periodic loops.
   double work = 0.0;
-  if (reason == "completed") {
+  if (reason == "completed" && !is_record) {
     auto F = rec.data(cf), V = rec.data(cv);
     const double T = 1.0 / f, dt = tb.dt();
     const std::size_t n = rec.size();
@@ -174,7 +225,10 @@ RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
   j["duration_s"] = tb.TimeOf(steps);
   j["steps"] = steps;
   j["test"] = {{"damper", model}, {"damper_substeps", substeps}};
-  if (flat) {
+  if (is_record) {
+    j["motion"] = {{"type", "record"}, {"record", rec_file}, {"variable", rec_var}, {"samples", rec_x.size()},
+                   {"record_duration_s", rec_t.back()}, {"max_abs_displacement_m", X}, {"current_A", command}};
+  } else if (flat) {
     j["motion"] = {{"type", triangular ? "triangular" : "sine"}, {"amplitude_m", X}, {"frequency_hz", f},
                    {"cycles", cycles}, {"current_A", command}, {"settle_fraction", settle}};
     j["motion"]["velocity_m_s"] = triangular ? 4.0 * X * f : X * w;
@@ -186,11 +240,14 @@ RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
   j["stop"] = {{"reason", reason}, {"time_s", rec.size() ? rec.data(ct).back() : 0.0}};
   j["peaks"] = {{"damper_force_kN", peak(cf) / units::kKN}, {"damper_force_N", peak(cf)},
                 {"damper_velocity_mm_s", peak(cv) / units::kMm}, {"damper_stroke_mm", peak(cx) / units::kMm}};
-  if (reason == "completed") {
+  if (reason == "completed" && !is_record) {
     j["energy_per_cycle_J"] = work;
     if (!triangular) j["equivalent_damping_N_s_per_m"] = work / (M_PI * w * X * X);
   }
-  if (flat) {
+  if (is_record) {
+    j["damper"] = {{"model", model}, {"current_A", command}};
+    if (bmm) j["damper"]["temperature_C"] = bmm->temperature_C();
+  } else if (flat) {
     // Steady force: mean |F| over the constant-velocity parts. Triangular: the samples of each
     // segment between reversals (t = 0, T/4, 3T/4, ...) after the first settle_fraction of it.
     // Sine: the samples of the full-amplitude cycles where |v| >= 0.9 of the peak velocity.

@@ -230,7 +230,13 @@ std::string FormatSummary(const nlohmann::json& j) {
   if (j.value("kind", "hybrid") == "rotor_steady_state") return FormatRotorSteadyStateSummary(j);
   if (j.value("kind", "hybrid") == "characterization") {
     const auto& mo = j["motion"];
-    if (mo.contains("type")) {  // top-level motion layout (seed 003)
+    if (mo.value("type", "") == "record") {  // a displacement record (matlab/mat_file.h)
+      out += fmt::format("{}: damper {} alone, displacement record {} ({}, {} samples, {:.3f} s, max |x| {:.3f} mm), {:.3f} A\n",
+                         j["scenario"].get<std::string>(), j["test"]["damper"].get<std::string>(),
+                         mo["record"].get<std::string>(), mo["variable"].get<std::string>(),
+                         mo["samples"].get<std::size_t>(), mo["record_duration_s"].get<double>(),
+                         mo["max_abs_displacement_m"].get<double>() * 1e3, mo["current_A"].get<double>());
+    } else if (mo.contains("type")) {  // top-level motion layout (seed 003)
       const bool tri = mo["type"] == "triangular";
       out += fmt::format("{}: damper {} alone, {} {}, {:.3f} mm, {:.3f} A, {} cycles\n",
                          j["scenario"].get<std::string>(), j["test"]["damper"].get<std::string>(),
@@ -246,7 +252,7 @@ std::string FormatSummary(const nlohmann::json& j) {
     }
     out += fmt::format("stop: {} at {:.3f} s\n", j["stop"]["reason"].get<std::string>(), j["stop"]["time_s"].get<double>());
     out += fmt::format("peak damper force [kN]    {:>8.2f}\n", j["peaks"]["damper_force_kN"].get<double>());
-    if (j.contains("damper")) {
+    if (j.contains("damper") && j["damper"].contains("steady_force_N")) {
       const auto& d = j["damper"];
       out += fmt::format("steady force [N]          {:>8.1f}   (v > 0: {:.1f}, v < 0: {:.1f}){}\n",
                          d["steady_force_N"].get<double>(), d["steady_force_up_N"].get<double>(),
