@@ -21,7 +21,7 @@ struct SignalFileInfo {
   double rate_hz = 0;
   std::map<std::string, std::string> attributes;
   // Further groups: name → recording (not owned; must outlive the write).
-  std::map<std::string, const Recording*> groups;
+  std::map<std::string, const Recording*> groups = {};
 };
 
 // Throws std::runtime_error naming the path when the file cannot be written.
