@@ -2,6 +2,7 @@
 //
 //   rths run SCENARIO.toml [--set key=value]... [--out DIR] [--csv] [--quiet]
 //            [--mode virtual|realtime|lab] [--lab HOST:PORT] [--rt-priority P] [--rt-cpu C] ...
+//            [--dashboard HOST:PORT [--dashboard-channels a,b,...] [--dashboard-linger S]]
 //   rths lab --listen HOST:PORT SCENARIO.toml [--set ...] [--faults SPEC] [--sessions N]
 //   rths lab --simapp HOST:PORT SCENARIO.toml [--set ...]   (OpenFresco/OpenSees SimApp, TCP)
 //   rths recover DIR|FILE.journal [--out FILE.h5]
@@ -23,8 +24,15 @@
 #include <ctime>
 #include <filesystem>
 #include <iostream>
+#include <memory>
+#include <sstream>
+#include <thread>
 
 #include "rths/core/error.h"
+#if RTHS_HAVE_DASHBOARD
+#include "rths/dashboard/dashboard.h"
+#endif
+#include "rths/scenario/rotor_rtds.h"
 #include "rths/runtime/journal.h"
 #include "rths/scenario/modes.h"
 #include "rths/scenario/run.h"
@@ -43,8 +51,15 @@ extern "C" void OnSignal(int) {
   g_stop_bool.store(true);
 }
 
+// `rths run --dashboard`: where to serve the live page and what it shows first.
+struct DashboardArgs {
+  std::string endpoint;         // empty: no dashboard
+  std::string channels;         // comma-separated
+  double linger_s = 0;          // keep serving this long after the run
+};
+
 int CmdRun(const std::string& path, const std::vector<std::string>& sets, std::string out, bool csv,
-           bool quiet, rths::scenario::RunOptions o) {
+           bool quiet, rths::scenario::RunOptions o, const DashboardArgs& dash) {
   auto s = rths::scenario::LoadScenario(path, sets);
   if (out.empty()) out = fmt::format("runs/{}-{}", s.name, rths::apps::Timestamp());
   o.out_dir = out;
@@ -52,7 +67,36 @@ int CmdRun(const std::string& path, const std::vector<std::string>& sets, std::s
   o.stop_flag = &g_stop;
   o.progress = rths::apps::MakeProgress(quiet, s.name);
   if (!quiet) o.message = [](const std::string& m) { std::fprintf(stderr, "%s\n", m.c_str()); };
+#if RTHS_HAVE_DASHBOARD
+  std::unique_ptr<rths::dashboard::Dashboard> dashboard;
+  if (!dash.endpoint.empty()) {
+    if (!rths::scenario::IsHybridKind(s) && !rths::scenario::IsRotorRtds(s))
+      throw rths::ConfigError::At(s.path, "kind", fmt::format("\"{}\"", s.root["kind"].value_or(std::string())),
+                                  "--dashboard shows hybrid-test scenarios and kind rotor_rtds; this kind runs without a live view");
+    rths::dashboard::DashboardOptions d;
+    d.endpoint = dash.endpoint;
+    d.allow_remote = o.allow_remote;
+    std::stringstream ss(dash.channels);
+    for (std::string c; std::getline(ss, c, ',');)
+      if (!c.empty()) d.channels.push_back(c);
+    dashboard = std::make_unique<rths::dashboard::Dashboard>(d);
+    o.live = dashboard.get();
+    // One line on stdout (flushed: a script or a test reads the URL and the token from it).
+    std::cout << "dashboard: " << dashboard->url() << " token " << dashboard->token() << std::endl;
+  }
+#else
+  if (!dash.endpoint.empty())
+    throw rths::ConfigError("--dashboard: this rths was built without cpp-httplib (libcpp-httplib-dev); run scripts/install-deps and rebuild");
+#endif
   auto r = rths::scenario::RunScenario(s, o);
+#if RTHS_HAVE_DASHBOARD
+  if (dashboard && dash.linger_s > 0) {
+    std::cerr << fmt::format("dashboard: serving the finished run for {} s more (Ctrl-C ends)\n", dash.linger_s);
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(dash.linger_s);
+    while (std::chrono::steady_clock::now() < until && !g_stop_bool.load())
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+#endif
   std::cout << rths::scenario::FormatSummary(r.summary);
   std::cout << "written: " << out << "/ (";
   for (std::size_t i = 0; i < r.files.size(); ++i)
@@ -135,7 +179,11 @@ int main(int argc, char** argv) {
   run->add_option("--mode", run_opts.mode, "virtual (as fast as possible), realtime (paced by the clock) or lab (paced, against `rths lab`)")
       ->check(CLI::IsMember(rths::scenario::RunModes()));
   run->add_option("--lab", run_opts.lab, "The rig's address for --mode lab: HOST:PORT of `rths lab --listen`");
-  run->add_flag("--allow-remote", run_opts.allow_remote, "Allow a non-loopback rig address");
+  run->add_flag("--allow-remote", run_opts.allow_remote, "Allow a non-loopback rig or dashboard address");
+  DashboardArgs dash;
+  run->add_option("--dashboard", dash.endpoint, "Serve the live web dashboard on HOST:PORT (loopback unless --allow-remote; port 0: any free port); prints the URL and the control token");
+  run->add_option("--dashboard-channels", dash.channels, "Channels the dashboard plots first: a,b,... (default: the interface channels)");
+  run->add_option("--dashboard-linger", dash.linger_s, "Keep serving the dashboard this many seconds after the run ends (default 0)")->check(CLI::Range(0.0, 86400.0));
   run->add_option("--rt-priority", run_opts.rt_priority, "SCHED_FIFO priority of the step thread (0: do not ask; default 80)")->check(CLI::Range(0, 99));
   run->add_option("--rt-cpu", run_opts.rt_cpu, "Pin the step thread to this CPU (default: not pinned)")->check(CLI::Range(-1, 4095));
   run->add_option("--overrun-abort", run_opts.abort_after_overruns, "Consecutive overruns that trip the failsafe (0: never; default 10)")->check(CLI::Range(0, 1000000));
@@ -207,7 +255,7 @@ int main(int argc, char** argv) {
       run_opts.link.policy = link_policy == "extrapolate" ? rths::lablink::MissingPolicy::kExtrapolate
                                                           : rths::lablink::MissingPolicy::kHold;
       run_opts.link.reply_timeout_s *= 1e-3;
-      return CmdRun(path, sets, out, csv, quiet, run_opts);
+      return CmdRun(path, sets, out, csv, quiet, run_opts, dash);
     }
     if (*lab) {
       if (lab_listen.empty() == lab_simapp.empty())

@@ -54,6 +54,8 @@ void HybridTest::Reset() {
   stop_requested_ = nullptr;
   trip_requested_ = nullptr;
   stop_ = {};
+  live_phase_.store(0, std::memory_order_relaxed);
+  live_reason_.store(nullptr, std::memory_order_relaxed);
   rec_.Clear();
   failsafe_.Reset();
   p_.lab->Reset();
@@ -91,6 +93,8 @@ void HybridTest::RequestStop(const char* reason) noexcept { stop_requested_ = re
 
 bool HybridTest::Finish(std::string_view reason) noexcept {
   stopped_ = true;
+  live_reason_.store(reason.data(), std::memory_order_relaxed);  // static, NUL-terminated strings
+  live_phase_.store(2, std::memory_order_relaxed);
   stop_.reason = reason;
   stop_.tick = k_;
   stop_.time_s = p_.time.TimeOf(k_);
@@ -108,6 +112,8 @@ bool HybridTest::BeginSafeStop(std::string_view reason) noexcept {
   ramp_current0_ = std::isfinite(current_cmd_) ? current_cmd_ : 0.0;
   ramp_left_ = ramp_ticks_;
   in_ramp_ = true;
+  live_reason_.store(reason.data(), std::memory_order_relaxed);
+  live_phase_.store(1, std::memory_order_relaxed);
   return true;
 }
 
@@ -132,6 +138,7 @@ bool HybridTest::SafeRampStep() noexcept {
     stop_.tick = trip_tick_;
     stop_.time_s = trip_time_;
     stop_.safe_ramp_s = p_.time.TimeOf(k_) - trip_time_;
+    live_phase_.store(2, std::memory_order_relaxed);
     return false;
   }
   return true;
@@ -206,6 +213,7 @@ bool HybridTest::Step() noexcept {
     y_(n_) = s.InterfaceDisplacement(p_.integrator->x());
     y_(n_ + 1) = measured_f_;
     current_cmd_ = p_.controller->Update(std::span<const double>(y_.data(), static_cast<std::size_t>(y_.size())));
+    if (current_scale_) current_cmd_ *= current_scale_->load(std::memory_order_relaxed);
     desired_force_ = p_.controller->desired_force();
   }
 

@@ -106,6 +106,17 @@ class HybridTest {
   void RequestTrip(const char* reason) noexcept { trip_requested_ = reason; }
   // Also stop when *flag becomes non-null (e.g. set by a SIGINT handler to "signal").
   void WatchStopFlag(const std::atomic<const char*>* flag) noexcept { external_stop_ = flag; }
+  // A live multiplier on the controller's current command (the dashboard's `current_scale`,
+  // runtime/parameters.h), read once per step: i_cmd = scale · controller output (the damper's
+  // own current limits still apply). Null (the default): no multiplier. Not applied during the
+  // safe ramp, which ramps the last command to zero. Call before Run.
+  void SetCurrentScale(const std::atomic<double>* scale) noexcept { current_scale_ = scale; }
+
+  // Where the test is, for monitors on other threads: 0 running, 1 safe ramp after a trip,
+  // 2 stopped; live_reason() is the trip reason during the ramp and the stop reason once
+  // stopped (null while running normally). Relaxed atomics: any thread.
+  int live_phase() const noexcept { return live_phase_.load(std::memory_order_relaxed); }
+  const char* live_reason() const noexcept { return live_reason_.load(std::memory_order_relaxed); }
 
   const Recording& recording() const { return rec_; }
   Recording& recording() { return rec_; }  // e.g. to attach a sink (the journal) before Run
@@ -134,6 +145,9 @@ class HybridTest {
   std::atomic<const char*> stop_requested_{nullptr};
   std::atomic<const char*> trip_requested_{nullptr};
   const std::atomic<const char*>* external_stop_ = nullptr;
+  const std::atomic<double>* current_scale_ = nullptr;
+  std::atomic<int> live_phase_{0};
+  std::atomic<const char*> live_reason_{nullptr};
   int n_ = 0;
 
   // Loop state at t_k.

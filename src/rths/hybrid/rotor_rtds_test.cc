@@ -54,6 +54,7 @@ void RotorRtdsTest::Reset() {
   stopped_ = false;
   stop_requested_ = nullptr;
   stop_ = {};
+  live_reason_.store(nullptr, std::memory_order_relaxed);
   rec_.Clear();
   failsafe_.Reset();
   env_ = {};
@@ -86,6 +87,7 @@ bool RotorRtdsTest::Step() noexcept {
   if (why) {
     stopped_ = true;
     stop_ = {why, p_.time.TimeOf(k_), k_};
+    live_reason_.store(why, std::memory_order_relaxed);
     return false;
   }
   const double dt = p_.time.dt();
@@ -151,6 +153,10 @@ bool RotorRtdsTest::Step() noexcept {
 
   // 7. γ blend; the force is held over the next step.
   gamma_ = p_.gamma.Value(t1);
+  if (gamma_override_) {
+    const double g = gamma_override_->load(std::memory_order_relaxed);
+    if (g >= 0.0 && g <= 1.0) gamma_ = g;  // NaN (or anything outside [0, 1]): the ramp
+  }
   f_fb_ = (1.0 - gamma_) * f_num_ + gamma_ * f_meas_;
   ++k_;
 
@@ -170,16 +176,19 @@ bool RotorRtdsTest::Step() noexcept {
   if (trip != Trip::kNone) {
     stopped_ = true;
     stop_ = {TripReason(trip), p_.time.TimeOf(k_), k_};
+    live_reason_.store(stop_.reason.data(), std::memory_order_relaxed);
     return false;
   }
   if (!p_.specimen->healthy() || !p_.numerical_damper->healthy()) {
     stopped_ = true;
     stop_ = {TripReason(Trip::kNonFinite), p_.time.TimeOf(k_), k_};
+    live_reason_.store(stop_.reason.data(), std::memory_order_relaxed);
     return false;
   }
   if (k_ >= p_.steps) {
     stopped_ = true;
     stop_ = {"completed", p_.time.TimeOf(k_), k_};
+    live_reason_.store(stop_.reason.data(), std::memory_order_relaxed);
     return false;
   }
   return true;

@@ -114,6 +114,14 @@ class RotorRtdsTest {
   // Asks the loop to stop at the next step (static string, e.g. "signal"); thread-safe.
   void RequestStop(const char* reason) noexcept { stop_requested_ = reason; }
   void WatchStopFlag(const std::atomic<const char*>* flag) noexcept { external_stop_ = flag; }
+  // A live γ (the dashboard's `gamma`, runtime/parameters.h), read once per step: a value in
+  // [0, 1] replaces the scheduled GammaRamp value in the blend of step 7; NaN follows the ramp.
+  // Null (the default): the ramp alone. Call before Run.
+  void SetGammaOverride(const std::atomic<double>* gamma) noexcept { gamma_override_ = gamma; }
+  // For monitors on other threads: 0 running, 2 stopped (this test has no safe ramp);
+  // live_reason() is the stop reason once stopped, else null. Any thread.
+  int live_phase() const noexcept { return live_reason() ? 2 : 0; }
+  const char* live_reason() const noexcept { return live_reason_.load(std::memory_order_relaxed); }
 
   const Recording& recording() const { return rec_; }
   Recording& recording() { return rec_; }  // e.g. to attach a sink (the journal) before Run
@@ -139,6 +147,8 @@ class RotorRtdsTest {
   bool stopped_ = false;
   std::atomic<const char*> stop_requested_{nullptr};
   const std::atomic<const char*>* external_stop_ = nullptr;
+  const std::atomic<double>* gamma_override_ = nullptr;
+  std::atomic<const char*> live_reason_{nullptr};
 
   // Loop state at t_k.
   structures::ModalState y_, k1_, k2_, k3_, k4_, stage_;

@@ -221,6 +221,10 @@ void RealtimeExecutive::StepThread(const std::function<bool()>& step, std::uint6
     live_steps_.store(k, std::memory_order_relaxed);
     live_overruns_.store(setup.overruns, std::memory_order_relaxed);
     live_max_consecutive_.store(setup.max_consecutive, std::memory_order_relaxed);
+    live_wakeup_us_.store(wakeup_[k - 1], std::memory_order_relaxed);
+    live_compute_us_.store(compute_[k - 1], std::memory_order_relaxed);
+    if (wakeup_[k - 1] > live_max_wakeup_us_.load(std::memory_order_relaxed))
+      live_max_wakeup_us_.store(wakeup_[k - 1], std::memory_order_relaxed);
     if (abort_after > 0 && consecutive >= abort_after) {
       setup.aborted = true;
       break;
@@ -249,6 +253,9 @@ RealtimeReport RealtimeExecutive::Run(const std::function<bool()>& step, std::ui
   live_steps_ = 0;
   live_overruns_ = 0;
   live_max_consecutive_ = 0;
+  live_wakeup_us_ = 0;
+  live_compute_us_ = 0;
+  live_max_wakeup_us_ = 0;
 
   // Power-management QoS: hold /dev/cpu_dma_latency while running (closed on return).
   struct Fd {

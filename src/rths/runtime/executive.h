@@ -140,6 +140,19 @@ class RealtimeExecutive {
   std::span<const float> compute_us() const { return {compute_.data(), steps_}; }
   std::span<const float> period_jitter_us() const { return {jitter_.data(), steps_}; }
 
+  // Live figures of the run in progress, for monitors (any thread; relaxed, so a reader may see
+  // a step's figures one step late): steps done, overruns so far, the last step's wake-up
+  // latency and compute time and the largest wake-up latency so far (µs).
+  struct LiveFigures {
+    std::uint64_t steps = 0, overruns = 0, max_consecutive_overruns = 0;
+    double wakeup_latency_us = 0, compute_us = 0, max_wakeup_latency_us = 0;
+  };
+  LiveFigures live() const noexcept {
+    return {live_steps_.load(std::memory_order_relaxed), live_overruns_.load(std::memory_order_relaxed),
+            live_max_consecutive_.load(std::memory_order_relaxed), live_wakeup_us_.load(std::memory_order_relaxed),
+            live_compute_us_.load(std::memory_order_relaxed), live_max_wakeup_us_.load(std::memory_order_relaxed)};
+  }
+
   // Ends the run before the next step (any thread, async-signal-safe).
   void RequestStop() noexcept { stop_.store(true, std::memory_order_relaxed); }
 
@@ -156,6 +169,7 @@ class RealtimeExecutive {
   std::atomic<bool> stop_{false};
   // Written by the step thread, read by Run's thread while it waits.
   std::atomic<std::uint64_t> live_steps_{0}, live_overruns_{0}, live_max_consecutive_{0};
+  std::atomic<float> live_wakeup_us_{0}, live_compute_us_{0}, live_max_wakeup_us_{0};
   std::atomic<bool> running_{false};
 };
 

@@ -256,6 +256,7 @@ bool JournalWriter::Drain(std::size_t max_rows) {
     if (c.rows == 0) break;
     any = true;
     taken += c.rows;
+    if (options_.forward) options_.forward->OnRows(c.first_seq, {dst, c.rows * ch}, c.rows);
     if (chunk_count_ > 0 && c.first_seq != chunk_first_ + chunk_count_) {
       // A gap (ring overflow): the rows before it make one chunk, these start the next.
       EmitChunk();

@@ -44,6 +44,7 @@
 #include "rths/core/recording.h"
 #include "rths/runtime/signal_files.h"
 #include "rths/runtime/spsc_ring.h"
+#include "rths/runtime/telemetry.h"
 
 namespace rths::runtime {
 
@@ -55,6 +56,9 @@ struct JournalOptions {
   std::size_t ring_rows = 1 << 14; // power of two; at 10 kHz, 1.6 s of slack for the writer
   std::size_t chunk_rows = 4096;   // most rows per chunk record
   bool fdatasync = false;          // fdatasync(2) after each write (power-cut safety)
+  // Also hands every drained row to this consumer, on the writer thread (telemetry.h: the
+  // dashboard's feed); not owned, must outlive the writer. Null: none.
+  RowConsumer* forward = nullptr;
 };
 
 class JournalWriter final : public RecordingSink {

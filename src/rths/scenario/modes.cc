@@ -11,6 +11,8 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <string_view>
+#include <tuple>
 #include <thread>
 
 #include "rths/core/error.h"
@@ -79,9 +81,39 @@ struct StepLoop::Journal {
   std::unique_ptr<runtime::JournalWriter> writer;
 };
 
-StepLoop::StepLoop(const RunOptions& o, const Scenario& s, double rate_hz, Recording& rec)
-    : o_(o), rate_hz_(rate_hz), rec_(rec) {
-  if (o.mode == "virtual" || o.out_dir.empty() || !o.write_signals) return;
+StepLoop::StepLoop(const RunOptions& o, const Scenario& s, double rate_hz, Recording& rec, LiveHooks hooks)
+    : o_(o), rate_hz_(rate_hz), rec_(rec), hooks_(std::move(hooks)) {
+  // At least 2 s of rows of slack for the draining thread (journal or telemetry tap).
+  std::size_t rows = 1024;
+  while (rows < static_cast<std::size_t>(2.0 * rate_hz) && rows < (1u << 22)) rows <<= 1;
+  runtime::RowConsumer* live_rows = nullptr;
+  if (o.live) {
+    live_run_.scenario = s.name;
+    live_run_.mode = o.mode;
+    live_run_.rate_hz = rate_hz;
+    live_run_.layout = &rec;
+    live_run_.parameters = hooks_.parameters;
+    live_run_.stop = hooks_.stop;
+    live_run_.status = [this] { return LiveStatus(); };
+    o.live->BeginRun(live_run_);
+    live_rows = o.live->rows();
+  }
+  // The samples recorded before the loop starts (the initial state) go in first.
+  auto push_initial = [&](auto& sink) {
+    std::vector<double> row(rec.channel_count());
+    for (std::size_t k = 0; k < rec.size(); ++k) {
+      for (std::size_t c = 0; c < row.size(); ++c) row[c] = rec.data(static_cast<int>(c))[k];
+      sink.Push(row);
+    }
+  };
+  if (o.mode == "virtual" || o.out_dir.empty() || !o.write_signals) {
+    if (live_rows) {
+      tap_ = std::make_unique<runtime::TelemetryTap>(rec.channel_count(), live_rows, rows);
+      push_initial(*tap_);
+      rec.AttachSink(tap_.get());
+    }
+    return;
+  }
   std::error_code ec;
   fs::create_directories(o.out_dir, ec);
   if (ec) throw std::runtime_error(fmt::format("{}: cannot create the output directory: {}", o.out_dir, ec.message()));
@@ -89,23 +121,66 @@ StepLoop::StepLoop(const RunOptions& o, const Scenario& s, double rate_hz, Recor
   runtime::SignalFileInfo info{s.name, rate_hz, {{"mode", o.mode}, {"scenario_file", s.path}}};
   runtime::JournalOptions jo;
   jo.flush_interval_s = o.journal_flush_s;
-  // At least 2 s of rows of slack for the writer thread.
-  std::size_t rows = 1024;
-  while (rows < static_cast<std::size_t>(2.0 * rate_hz) && rows < (1u << 22)) rows <<= 1;
   jo.ring_rows = rows;
+  jo.forward = live_rows;
   journal_ = std::make_unique<Journal>();
   journal_->writer = std::make_unique<runtime::JournalWriter>(journal_path_, rec, info, jo);
-  // The samples recorded before the loop starts (the initial state) go in first.
-  std::vector<double> row(rec.channel_count());
-  for (std::size_t k = 0; k < rec.size(); ++k) {
-    for (std::size_t c = 0; c < row.size(); ++c) row[c] = rec.data(static_cast<int>(c))[k];
-    journal_->writer->Push(row);
-  }
+  push_initial(*journal_->writer);
   rec.AttachSink(journal_->writer.get());
 }
 
 StepLoop::~StepLoop() {
   rec_.AttachSink(nullptr);
+  if (journal_) {
+    try {
+      journal_->writer->Close();
+    } catch (...) {
+    }
+  }
+  EndLive(nullptr);
+}
+
+nlohmann::json StepLoop::LiveStatus(const char* final_reason) {
+  nlohmann::json j;
+  int phase = 0;
+  const char* reason = nullptr;
+  if (hooks_.phase) std::tie(phase, reason) = hooks_.phase();
+  if (final_reason) {
+    phase = 2;
+    reason = final_reason;
+  }
+  static constexpr const char* kPhases[] = {"running", "safe_ramp", "stopped"};
+  j["phase"] = kPhases[std::clamp(phase, 0, 2)];
+  j["reason"] = reason ? nlohmann::json(reason) : nlohmann::json();
+  // The failsafe: armed while the test runs, tripped (with its reason) once a limit, the lab
+  // link or the overrun abort stopped it.
+  const bool tripped = reason && std::string_view(reason).starts_with("failsafe:");
+  j["failsafe"] = {{"state", tripped ? "tripped" : phase == 2 ? "off" : "armed"},
+                   {"reason", tripped ? nlohmann::json(reason) : nlohmann::json()}};
+  {
+    std::lock_guard lock(live_mutex_);
+    if (live_ex_) {
+      const auto f = live_ex_->live();
+      j["realtime"] = {{"steps", f.steps},
+                       {"overruns", f.overruns},
+                       {"max_consecutive_overruns", f.max_consecutive_overruns},
+                       {"wakeup_latency_us", f.wakeup_latency_us},
+                       {"compute_us", f.compute_us},
+                       {"max_wakeup_latency_us", f.max_wakeup_latency_us},
+                       {"overrun_abort_after", o_.abort_after_overruns}};
+    } else {
+      j["realtime"] = nullptr;
+    }
+  }
+  j["telemetry_dropped"] = journal_ ? journal_->writer->ring_overflows() : tap_ ? tap_->overflows() : 0;
+  return j;
+}
+
+void StepLoop::EndLive(const char* reason) {
+  if (!o_.live || live_ended_) return;
+  live_ended_ = true;
+  if (tap_) tap_->Close();
+  o_.live->EndRun(LiveStatus(reason ? reason : "error"));
 }
 
 nlohmann::json StepLoop::Run(const std::function<bool()>& step, const std::function<void(const char*)>& trip,
@@ -145,6 +220,11 @@ nlohmann::json StepLoop::Run(const std::function<bool()>& step, const std::funct
   });
   runtime::RealtimeExecutive ex(ro);
   runtime::RealtimeReport rep;
+  // The live view reads the executive's live figures while it runs (never the step thread).
+  auto publish = [&](const runtime::RealtimeExecutive* e) {
+    std::lock_guard lock(live_mutex_);
+    live_ex_ = e;
+  };
   // The per-step figures of one executive run appended to timing_.
   auto keep = [&](const runtime::RealtimeExecutive& e) {
     if (!timing_.channel_count()) {
@@ -162,7 +242,9 @@ nlohmann::json StepLoop::Run(const std::function<bool()>& step, const std::funct
     }
   };
   try {
+    publish(&ex);
     rep = ex.Run(counted, max_steps);
+    publish(nullptr);
     keep(ex);
     if (rep.aborted_on_overruns) {
       // The failsafe's safe stop, paced like the rest of the test, without the overrun abort.
@@ -170,10 +252,13 @@ nlohmann::json StepLoop::Run(const std::function<bool()>& step, const std::funct
       runtime::RealtimeOptions ramp = ro;
       ramp.abort_after_overruns = 0;
       runtime::RealtimeExecutive ex2(ramp);
+      publish(&ex2);
       ex2.Run(counted, max_steps);
+      publish(nullptr);
       keep(ex2);
     }
   } catch (...) {
+    publish(nullptr);
     finished = true;
     monitor.join();
     throw;
@@ -192,10 +277,14 @@ std::uint64_t StepLoop::journal_overflows() const {
 
 void StepLoop::FinishJournal(const std::string& stop_reason, bool h5_written) {
   rec_.AttachSink(nullptr);
-  if (!journal_) return;
+  if (!journal_) {
+    EndLive(stop_reason.c_str());
+    return;
+  }
   journal_->writer->AppendEvent("stop_reason", stop_reason);
   journal_->writer->Close();
   const auto overflows = journal_->writer->ring_overflows();
+  EndLive(stop_reason.c_str());  // the journal's close forwarded the last rows
   journal_.reset();
   if (h5_written && overflows == 0) {
     std::error_code ec;

@@ -7,6 +7,11 @@
 // least every `journal_flush_s`), so a killed run leaves a recording that `rths recover` turns
 // into signals.h5. A run that ends (completed, tripped, link lost, interrupted) writes
 // signals.h5 as usual and removes the journal.
+//
+// With a live view (RunOptions::live, the dashboard) the same recorder side feeds it
+// (runtime/telemetry.h): the journal's writer thread forwards the rows it drains, and without a
+// journal (virtual mode, no output directory) a TelemetryTap — the same ring and thread without
+// the file — does. The step thread still pushes each row into one ring and nothing else.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -15,12 +20,19 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 
 #include "rths/core/recording.h"
 #include "rths/hybrid/lab_side.h"
 #include "rths/lablink/udp_link.h"
+#include "rths/runtime/parameters.h"
 #include "rths/runtime/signal_files.h"
+#include "rths/runtime/telemetry.h"
+
+namespace rths::runtime {
+class RealtimeExecutive;
+}
 
 namespace rths::scenario {
 
@@ -48,6 +60,14 @@ class RemoteLab final : public hybrid::LabSide {
 // summary.json "lab" block of a lab-mode run.
 nlohmann::json LabJson(const lablink::LinkStats& s, const std::string& endpoint);
 
+// What a test offers a live view (RunOptions::live): the parameters it reads each step, the
+// operator stop (RequestStop("operator")) and its phase (live_phase(), live_reason()).
+struct LiveHooks {
+  runtime::ParameterRegistry* parameters = nullptr;
+  std::function<void()> stop;
+  std::function<std::pair<int, const char*>()> phase;
+};
+
 // Steps a test to its end in the mode of `o` ("virtual": as fast as possible; "realtime" and
 // "lab": on the real-time executive at rate_hz, with the journal when o.out_dir is set).
 //   step():  one loop step, false when the test has stopped;
@@ -57,12 +77,13 @@ nlohmann::json LabJson(const lablink::LinkStats& s, const std::string& endpoint)
 // on disk until FinishJournal.
 class StepLoop {
  public:
-  StepLoop(const RunOptions& o, const Scenario& s, double rate_hz, Recording& rec);
+  // With o.live, `hooks` describe the test to it (BeginRun now, EndRun in FinishJournal).
+  StepLoop(const RunOptions& o, const Scenario& s, double rate_hz, Recording& rec, LiveHooks hooks = {});
   ~StepLoop();
   nlohmann::json Run(const std::function<bool()>& step, const std::function<void(const char*)>& trip,
                      std::uint64_t max_steps, std::uint64_t progress_steps);
   // After the run: records the stop in the journal, closes it, and removes it once signals.h5
-  // has been written (call with the written flag).
+  // has been written (call with the written flag); then ends the live view's run.
   void FinishJournal(const std::string& stop_reason, bool h5_written);
   const std::string& journal_path() const { return journal_path_; }
   // Rows the journal's ring had to drop (0 without a journal); read before FinishJournal.
@@ -80,6 +101,15 @@ class StepLoop {
   Recording timing_;
   struct Journal;
   std::unique_ptr<Journal> journal_;
+  // The live view's side.
+  LiveHooks hooks_;
+  runtime::LiveRun live_run_;
+  std::unique_ptr<runtime::TelemetryTap> tap_;
+  bool live_ended_ = false;
+  std::mutex live_mutex_;                              // guards live_ex_ (non-RT threads only)
+  const runtime::RealtimeExecutive* live_ex_ = nullptr;  // the executive running now
+  nlohmann::json LiveStatus(const char* final_reason = nullptr);
+  void EndLive(const char* reason);
 };
 
 // `rths lab`: serves the emulated rig of a hybrid scenario (its actuator, specimen and sensors)

@@ -466,8 +466,19 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
   auto t_start = std::chrono::steady_clock::now();
   hybrid::RotorRtdsTest test(c.MakeParts(a, b));
   test.WatchStopFlag(o.stop_flag);
+  // The live view's controls: the operator stop and `gamma` (null/NaN: follow the γ-ramp).
+  runtime::ParameterRegistry params;
+  LiveHooks hooks;
+  if (o.live) {
+    test.SetGammaOverride(params.Add("gamma", "1",
+                                     "γ of the blend F_fb = (1 − γ) F_num + γ F_meas; null follows the scenario's γ-ramp",
+                                     std::nan(""), 0.0, 1.0, /*allow_nan=*/true));
+    hooks.parameters = &params;
+    hooks.stop = [&test] { test.RequestStop("operator"); };
+    hooks.phase = [&test] { return std::pair<int, const char*>(test.live_phase(), test.live_reason()); };
+  }
   // Virtual or realtime (the identification sweep and the prediction above run virtually).
-  StepLoop loop(o, s, c.rate_hz, test.recording());
+  StepLoop loop(o, s, c.rate_hz, test.recording(), hooks);
   nlohmann::json realtime = loop.Run([&] { return test.Step(); }, [&](const char* why) { test.RequestStop(why); },
                                      test.capacity(), static_cast<std::uint64_t>(test.parts().steps));
   const hybrid::StopInfo stop = test.stop();

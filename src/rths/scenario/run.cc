@@ -103,8 +103,21 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
     test.SetLab(std::move(lab));
   }
 
+  // The live view's controls: the operator stop and, with a controller, `current_scale`.
+  runtime::ParameterRegistry params;
+  LiveHooks hooks;
+  if (o.live) {
+    if (test.parts().controller)
+      test.SetCurrentScale(params.Add("current_scale", "1",
+                                      "multiplier on the controller's current command (1: as designed; 0: passive-off)",
+                                      1.0, 0.0, 2.0));
+    hooks.parameters = &params;
+    hooks.stop = [&test] { test.RequestStop("operator"); };
+    hooks.phase = [&test] { return std::pair<int, const char*>(test.live_phase(), test.live_reason()); };
+  }
+
   auto t0 = std::chrono::steady_clock::now();
-  StepLoop loop(o, s, info.rate_hz, test.recording());
+  StepLoop loop(o, s, info.rate_hz, test.recording(), hooks);
   nlohmann::json realtime = loop.Run([&] { return test.Step(); }, [&](const char* why) { test.RequestTrip(why); },
                                      test.capacity(), static_cast<std::uint64_t>(steps));
   if (remote) remote->Close();

@@ -13,6 +13,7 @@
 #include "rths/core/recording.h"
 #include "rths/lablink/udp_link.h"
 #include "rths/runtime/signal_files.h"
+#include "rths/runtime/telemetry.h"
 #include "rths/scenario/build.h"
 
 namespace rths::scenario {
@@ -36,6 +37,10 @@ struct RunOptions {
   int rt_cpu = -1;                 // CPU the step thread is pinned to (-1: not pinned)
   int abort_after_overruns = 10;   // consecutive overruns that trip the failsafe (0: never)
   double journal_flush_s = 0.25;   // the crash-safe journal's flush interval (realtime, lab)
+  // A live view of the run (the dashboard, `rths run --dashboard`): fed from the recorder side,
+  // offered the test's parameters and an operator stop (modes.h). Null: none. Hybrid-test and
+  // rotor_rtds scenarios; the other kinds ignore it.
+  runtime::LiveView* live = nullptr;
 };
 
 // The run modes, in documentation order.

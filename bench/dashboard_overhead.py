@@ -1,0 +1,99 @@
+#!/usr/bin/python3
+"""Does the live dashboard slow the step loop? Overruns and timing of one realtime run, three ways.
+
+  1. no dashboard;
+  2. --dashboard, nobody connected;
+  3. --dashboard with headless Chromium showing the page for the whole run (25 polls/s).
+
+Each is the building benchmark (synthetic ground motion) in realtime mode at --rate Hz for
+--duration s with --overrun-abort 0; the figures are summary.json's `realtime` block.
+
+usage: bench/dashboard_overhead.py --rths build/apps/rths [--rate 1024] [--duration 20] [--repeat 1]
+(docs/dashboard.md gives the numbers measured on the development machine.)
+"""
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "apps", "test"))
+import dashboard_browser_test as bt  # noqa: E402  (the WebDriver client of the browser test)
+
+
+def run_once(rths, source, rate, duration, dashboard, browser, tmp):
+    out = tempfile.mkdtemp(dir=tmp)
+    cmd = [rths, "run", os.path.join(source, "scenarios", "building_mr_benchmark.toml"),
+           "--set", "excitation.source=synthetic", "--set", f"duration_s={duration}", "--set", f"rate_hz={rate}",
+           "--mode", "realtime", "--overrun-abort", "0", "--quiet", "--out", out]
+    if dashboard:
+        cmd += ["--dashboard", "127.0.0.1:0"]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    wd, drv = None, None
+    updates = None
+    try:
+        if dashboard:
+            m = re.match(r"dashboard: (\S+) token (\S+)", p.stdout.readline())
+            url = m.group(1)
+            if browser:
+                port = bt.free_port()
+                drv = subprocess.Popen(["/usr/bin/chromedriver", f"--port={port}"], stdout=subprocess.DEVNULL,
+                                       stderr=subprocess.DEVNULL)
+                wd = bt.WebDriver(f"http://127.0.0.1:{port}")
+                bt.wait_for("chromedriver", lambda: bt.http("GET", wd.base + "/status")[0] == 200, 10)
+                profile = tempfile.mkdtemp(dir=tmp)
+                wd.start(profile)
+                wd.go(url)
+                t0 = time.time()
+                u0 = int(wd.text("#updates"))
+        p.wait(timeout=duration + 120)
+        if wd:
+            try:
+                updates = (int(wd.text("#updates")) - u0) / (time.time() - t0)
+            except Exception:
+                pass
+    finally:
+        if wd:
+            wd.quit()
+        if drv:
+            drv.terminate()
+            drv.wait()
+        if p.poll() is None:
+            p.kill()
+    with open(os.path.join(out, "summary.json")) as f:
+        s = json.load(f)
+    rt = s["realtime"]
+    return {"overruns": rt["overruns"], "steps": rt["steps"],
+            "lat_p99": rt["wakeup_latency_us"]["p99"], "lat_max": rt["wakeup_latency_us"]["max"],
+            "cmp_p99": rt["compute_us"]["p99"], "cmp_max": rt["compute_us"]["max"],
+            "dropped": s["recording"].get("journal_ring_overflows", 0), "page_updates_per_s": updates,
+            "sched_fifo": rt["sched_fifo"]}
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--rths", required=True)
+    ap.add_argument("--source", default=os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+    ap.add_argument("--rate", type=float, default=1024)
+    ap.add_argument("--duration", type=float, default=20)
+    ap.add_argument("--repeat", type=int, default=1)
+    a = ap.parse_args()
+    tmp = tempfile.mkdtemp(prefix="rths-dashboard-bench-")
+    print(f"building benchmark, realtime {a.rate:g} Hz, {a.duration:g} s, --overrun-abort 0")
+    print(f"{'configuration':34s} {'steps':>7s} {'overruns':>8s} {'lat p99':>8s} {'lat max':>8s} "
+          f"{'cmp p99':>8s} {'cmp max':>8s} {'dropped':>7s} {'page/s':>6s}")
+    for name, dash, browser in (("no dashboard", False, False), ("dashboard, no browser", True, False),
+                                ("dashboard + headless Chromium", True, True)):
+        for _ in range(a.repeat):
+            r = run_once(a.rths, a.source, a.rate, a.duration, dash, browser, tmp)
+            ups = f"{r['page_updates_per_s']:.1f}" if r["page_updates_per_s"] else "--"
+            print(f"{name:34s} {r['steps']:7d} {r['overruns']:8d} {r['lat_p99']:8.1f} {r['lat_max']:8.1f} "
+                  f"{r['cmp_p99']:8.1f} {r['cmp_max']:8.1f} {r['dropped']:7d} {ups:>6s}"
+                  f"{'' if r['sched_fifo'] else '  (SCHED_OTHER)'}", flush=True)
+
+
+if __name__ == "__main__":
+    main()
