@@ -106,8 +106,8 @@ Dashboard::Dashboard(DashboardOptions options) : options_(std::move(options)) {
            {"token_header", "X-RTHS-Token"}});
   });
 
-  http.Get("/api/status", [this](const httplib::Request&, httplib::Response& res) {
-    std::lock_guard lock(mutex_);
+  // The status and telemetry answers (mutex_ held by the caller).
+  auto status_json = [this] {
     nlohmann::json st;
     if (run_ && run_->status) st = run_->status();
     else if (!final_status_.is_null()) st = final_status_;
@@ -115,24 +115,26 @@ Dashboard::Dashboard(DashboardOptions options) : options_(std::move(options)) {
     double t = 0;
     if (kept_ > 0 && t_channel_ >= 0) t = history_[((kept_ - 1) % capacity_) * channels_ + static_cast<std::size_t>(t_channel_)];
     else if (run_info_.is_object()) t = static_cast<double>(last_sample_) / run_info_.value("rate_hz", 1.0);
-    Reply(res, 200,
-          {{"run_id", run_id_},
-           {"status", st},
-           {"rows_received", rows_received()},
-           {"samples", kept_ ? last_sample_ + 1 : 0},
-           {"time_s", t},
-           {"refused", refused()}});
+    return nlohmann::json{{"run_id", run_id_},
+                          {"status", st},
+                          {"rows_received", rows_received()},
+                          {"samples", kept_ ? last_sample_ + 1 : 0},
+                          {"time_s", t},
+                          {"refused", refused()}};
+  };
+  http.Get("/api/status", [this, status_json](const httplib::Request&, httplib::Response& res) {
+    std::lock_guard lock(mutex_);
+    Reply(res, 200, status_json());
   });
-
-  http.Get("/api/telemetry", [this](const httplib::Request& req, httplib::Response& res) {
+  // The kept rows since `since` of the named channels; "" or the error (400).
+  auto telemetry_json = [this](const httplib::Request& req, nlohmann::json& out) -> std::string {
     std::uint64_t since = 0;
     if (req.has_param("since")) {
       const std::string s = req.get_param_value("since");
       const auto r = std::from_chars(s.data(), s.data() + s.size(), since);
       if (s.empty() || r.ec != std::errc() || r.ptr != s.data() + s.size())
-        return ReplyError(res, 400, fmt::format("since = '{}': not a non-negative integer", s));
+        return fmt::format("since = '{}': not a non-negative integer", s);
     }
-    std::lock_guard lock(mutex_);
     std::vector<int> cols;
     std::vector<std::string> names;
     if (req.has_param("channels") && !req.get_param_value("channels").empty()) {
@@ -141,7 +143,7 @@ Dashboard::Dashboard(DashboardOptions options) : options_(std::move(options)) {
       while (std::getline(ss, name, ',')) {
         auto it = std::find(names_.begin(), names_.end(), name);
         if (it == names_.end())
-          return ReplyError(res, 400, fmt::format("channels: unknown channel '{}' in this run", name));
+          return fmt::format("channels: unknown channel '{}' in this run", name);
         cols.push_back(static_cast<int>(it - names_.begin()));
         names.push_back(name);
       }
@@ -160,7 +162,21 @@ Dashboard::Dashboard(DashboardOptions options) : options_(std::move(options)) {
       for (std::size_t c = 0; c < cols.size(); ++c) col[c].push_back(row[cols[c]]);
     }
     for (std::size_t c = 0; c < cols.size(); ++c) data[names[c]] = std::move(col[c]);
-    Reply(res, 200, {{"run_id", run_id_}, {"next", to}, {"sample", sample}, {"t", t}, {"data", data}});
+    out = {{"run_id", run_id_}, {"next", to}, {"sample", sample}, {"t", t}, {"data", data}};
+    return "";
+  };
+  http.Get("/api/telemetry", [this, telemetry_json](const httplib::Request& req, httplib::Response& res) {
+    std::lock_guard lock(mutex_);
+    nlohmann::json j;
+    if (std::string err = telemetry_json(req, j); !err.empty()) return ReplyError(res, 400, err);
+    Reply(res, 200, j);
+  });
+  // Both in one answer (what the page polls): {"status": /api/status, "telemetry": /api/telemetry}.
+  http.Get("/api/poll", [this, status_json, telemetry_json](const httplib::Request& req, httplib::Response& res) {
+    std::lock_guard lock(mutex_);
+    nlohmann::json j;
+    if (std::string err = telemetry_json(req, j); !err.empty()) return ReplyError(res, 400, err);
+    Reply(res, 200, {{"status", status_json()}, {"telemetry", j}});
   });
 
   http.Get("/api/parameters", [this](const httplib::Request&, httplib::Response& res) {

@@ -92,8 +92,11 @@ async function control(path, fields) {
 $("stop").onclick = () => control("/api/stop", {});
 async function poll() {
   try {
-    const st = await (await fetch("/api/status", {cache: "no-store"})).json();
-    if (st.run_id !== runId) await loadInfo();
+    const q = new URLSearchParams({since: next, channels: chosen.join(",")});
+    const r = await fetch("/api/poll?" + q, {cache: "no-store"});
+    if (r.status === 400) { chosen = []; await loadInfo(); return; }  // a new run with other channels
+    const both = await r.json(), st = both.status, tl = both.telemetry;
+    if (st.run_id !== runId) { await loadInfo(); return; }
     const s = st.status, ph = s.phase || "waiting";
     $("phase").textContent = ph; $("phase").className = "state-" + ph;
     $("reason").textContent = s.reason || "–";
@@ -106,20 +109,16 @@ async function poll() {
     $("max-latency").textContent = rt ? fmt(rt.max_wakeup_latency_us, 1) : "–";
     $("compute").textContent = rt ? fmt(rt.compute_us, 1) : "–";
     $("samples").textContent = st.samples; $("last-t").textContent = fmt(st.time_s, 3);
-    if (info && info.run) {
-      const q = new URLSearchParams({since: next, channels: chosen.join(",")});
-      const tl = await (await fetch("/api/telemetry?" + q, {cache: "no-store"})).json();
-      if (tl.run_id === runId && tl.t) {
-        next = tl.next;
-        buf.t.push(...tl.t);
-        for (const c of chosen) { (buf.data[c] = buf.data[c] || []).push(...(tl.data[c] || [])); }
-        const tmax = buf.t.length ? buf.t[buf.t.length - 1] : 0;
-        let cut = 0; while (cut < buf.t.length && buf.t[cut] < tmax - WINDOW_S) ++cut;
-        if (cut) { buf.t.splice(0, cut); for (const c in buf.data) buf.data[c].splice(0, cut); }
-      }
+    if (tl.run_id === runId && tl.t) {
+      next = tl.next;
+      buf.t.push(...tl.t);
+      for (const c of chosen) { (buf.data[c] = buf.data[c] || []).push(...(tl.data[c] || [])); }
+      const tmax = buf.t.length ? buf.t[buf.t.length - 1] : 0;
+      let cut = 0; while (cut < buf.t.length && buf.t[cut] < tmax - WINDOW_S) ++cut;
+      if (cut) { buf.t.splice(0, cut); for (const c in buf.data) buf.data[c].splice(0, cut); }
     }
     updates += 1; $("updates").textContent = updates;
-    draw();
+    dirty = true;
   } catch (e) { $("run").textContent = "dashboard not reachable (" + e + ")"; }
 }
 function draw() {
@@ -144,8 +143,11 @@ function draw() {
     g.stroke();
   });
 }
-async function loop() { const t = performance.now(); await poll(); setTimeout(loop, Math.max(0, PERIOD_MS - (performance.now() - t))); }
-loop();
+// A poll every PERIOD_MS (one request in flight at a time); drawing on animation frames.
+let busy = false, dirty = false;
+setInterval(async () => { if (busy) return; busy = true; try { await poll(); } finally { busy = false; } }, PERIOD_MS);
+function frame() { if (dirty) { dirty = false; draw(); } requestAnimationFrame(frame); }
+requestAnimationFrame(frame);
 </script></body></html>
 )RTHSPAGE";
 
