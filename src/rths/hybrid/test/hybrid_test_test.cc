@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include <cmath>
 #include <unsupported/Eigen/MatrixFunctions>
 
@@ -249,6 +251,36 @@ TEST(HybridTest, RequestStopEndsTheRunWithTheGivenReason) {
   EXPECT_FALSE(test.Step());
   EXPECT_EQ(test.stop().reason, "operator");
   EXPECT_NEAR(test.stop().time_s, 100 / 1024.0, 1e-12);
+}
+
+
+// The dashboard's current_scale multiplies the controller's command each step: a passive 2 A
+// controller scaled by 0.25 commands 0.5 A from the next step on; the phase seen by monitors
+// goes running -> safe ramp (with the trip reason) -> stopped.
+TEST(HybridTest, CurrentScaleMultipliesTheCommandAndThePhaseIsPublished) {
+  TestParts p = BaseParts("cr", 1024, 2000);
+  p.damper = std::make_unique<dampers::LinearViscous>(dampers::LinearViscousParams{1e5, 0});
+  p.controller = std::make_unique<control::PassiveController>("passive", 2.0);
+  p.safe_ramp_s = 0.125;
+  std::atomic<double> scale{1.0};
+  HybridTest test(std::move(p));
+  test.SetCurrentScale(&scale);
+  for (int k = 0; k < 100; ++k) ASSERT_TRUE(test.Step());
+  EXPECT_EQ(test.live_phase(), 0);
+  EXPECT_EQ(test.live_reason(), nullptr);
+  scale.store(0.25);
+  for (int k = 0; k < 100; ++k) ASSERT_TRUE(test.Step());
+  const auto i = test.recording().data(test.recording().Find("i_cmd"));
+  for (std::size_t k = 1; k <= 100; ++k) EXPECT_EQ(i[k], 2.0) << k;
+  for (std::size_t k = 101; k <= 200; ++k) EXPECT_EQ(i[k], 0.5) << k;
+  test.RequestTrip("failsafe:overrun");
+  ASSERT_TRUE(test.Step());
+  EXPECT_EQ(test.live_phase(), 1);
+  EXPECT_STREQ(test.live_reason(), "failsafe:overrun");
+  while (test.Step()) {
+  }
+  EXPECT_EQ(test.live_phase(), 2);
+  EXPECT_STREQ(test.live_reason(), "failsafe:overrun");
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 
@@ -272,6 +273,34 @@ TEST(RotorRtds, GammaRampAndEnvelope) {
   EXPECT_DOUBLE_EQ(e.Utilization(50e3, 0.0), 1.0);
   EXPECT_DOUBLE_EQ(e.Utilization(0.0, -0.5), 1.0);
   EXPECT_DOUBLE_EQ(e.Utilization(-25e3, 0.25), 0.75);
+}
+
+
+// The dashboard's γ: a live value replaces the ramp in the blend (γ = 0: F_fb = F_num exactly,
+// whatever the ramp says), NaN goes back to the ramp; the recorded γ is the one used.
+TEST(RotorRtds, LiveGammaOverridesTheRampAndNaNFollowsIt) {
+  RotorRtdsParts a = Parts(1.0, 245.0, 241.0);
+  a.gamma = {0.0, 0.0};  // the schedule says fully physical from the start
+  const GammaRamp ramp = a.gamma;
+  std::atomic<double> g{0.0};
+  RotorRtdsTest test(std::move(a));
+  test.SetGammaOverride(&g);
+  for (int k = 0; k < 500; ++k) ASSERT_TRUE(test.Step());
+  g.store(std::nan(""));
+  while (test.Step()) {
+  }
+  EXPECT_EQ(test.live_phase(), 2);
+  EXPECT_STREQ(test.live_reason(), "completed");
+  auto gamma = Ch(test, "gamma"), fb = Ch(test, "F_fb"), fnum = Ch(test, "F_num"), fm = Ch(test, "F_meas");
+  auto t = Ch(test, "t");
+  for (std::size_t k = 1; k <= 500; ++k) {
+    ASSERT_EQ(gamma[k], 0.0) << k;
+    ASSERT_EQ(fb[k], fnum[k]) << k;
+  }
+  for (std::size_t k = 501; k < gamma.size(); ++k) {
+    ASSERT_EQ(gamma[k], ramp.Value(t[k])) << k;
+    ASSERT_EQ(fb[k], fm[k]) << k;  // γ = 1
+  }
 }
 
 }  // namespace
