@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <chrono>
 #include <cmath>
 #include <random>
 #include <sstream>
@@ -57,11 +58,16 @@ Endpoint ParseDashboardEndpoint(const std::string& text, bool allow_remote) {
   const auto r = std::from_chars(port.data(), port.data() + port.size(), e.port);
   if (port.empty() || r.ec != std::errc() || r.ptr != port.data() + port.size() || e.port < 0 || e.port > 65535)
     throw fail(fmt::format("port '{}' is not an integer in 0..65535", port));
+  sockaddr_in a{};
   try {
-    lablink::ResolveEndpoint({e.host, e.port}, allow_remote, fmt::format("--dashboard '{}'", text));
+    a = lablink::ResolveEndpoint({e.host, e.port}, /*allow_remote=*/true, fmt::format("--dashboard '{}'", text));
   } catch (const std::runtime_error& ex) {
     throw ConfigError(ex.what());
   }
+  if (!allow_remote && !lablink::IsLoopback(a))
+    throw ConfigError(fmt::format("--dashboard '{}': '{}' is not a loopback address; the dashboard is served on this "
+                                  "machine only (127.0.0.0/8, localhost) unless --allow-remote is given",
+                                  text, e.host));
   return e;
 }
 
@@ -222,6 +228,9 @@ Dashboard::Dashboard(DashboardOptions options) : options_(std::move(options)) {
   }
   url_ = fmt::format("http://{}:{}/", ep.host, port_);
   thread_ = std::thread([this] { server_->http.listen_after_bind(); });
+  // Serving before the constructor returns: httplib's stop() does nothing to a server that has
+  // not entered its accept loop yet, so a Stop() right after construction would otherwise hang.
+  for (int i = 0; i < 5000 && !server_->http.is_running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
 
 Dashboard::~Dashboard() { Stop(); }
