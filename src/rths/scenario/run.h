@@ -13,6 +13,7 @@
 #include "rths/core/recording.h"
 #include "rths/lablink/udp_link.h"
 #include "rths/runtime/signal_files.h"
+#include "rths/runtime/telemetry.h"
 #include "rths/scenario/build.h"
 
 namespace rths::scenario {
@@ -41,6 +42,10 @@ struct RunOptions {
   // before any file is written, whether or not out_dir is set: how a front end that keeps the
   // signals in memory (the Python module) gets them. May be empty.
   std::function<void(const Recording& rec, const runtime::SignalFileInfo& info)> recording;
+  // A live view of the run (the dashboard, `rths run --dashboard`): fed from the recorder side,
+  // offered the test's parameters and an operator stop (modes.h). Null: none. Hybrid-test and
+  // rotor_rtds scenarios; the other kinds ignore it.
+  runtime::LiveView* live = nullptr;
 };
 
 // The run modes, in documentation order.
