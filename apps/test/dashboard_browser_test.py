@@ -153,7 +153,7 @@ def main():
         n2, t2, u2 = int(wd.text("#samples")), float(wd.text("#last-t")), int(wd.text("#updates"))
         if not (n2 > n1 and t2 > t1):
             fail(f"the page did not update: samples {n1} -> {n2}, t {t1} -> {t2}")
-        if u2 - u1 < 15:  # 25 polls/s nominal; a loaded 2-core machine slows headless Chromium
+        if u2 - u1 < 20:  # issue 6: >= 20 updates/s (the page asks 40/s, one request in flight)
             fail(f"the page polled only {u2 - u1} times in 1 s")
         print(f"page updates: {u2 - u1}/s, samples {n1} -> {n2}, t {t1:.3f} -> {t2:.3f} s")
 

@@ -52,7 +52,7 @@ button{margin:2px}#stop{background:#b00020;color:#fff;border:0;padding:6px 14px;
 </div></main>
 <script>
 "use strict";
-const WINDOW_S = 10, PERIOD_MS = 40;
+const WINDOW_S = 10, PERIOD_MS = 25;
 let runId = -1, next = 0, updates = 0, chosen = [], info = null;
 const buf = {t: [], data: {}};
 const $ = id => document.getElementById(id);
