@@ -96,40 +96,8 @@ class Watch {
   const std::atomic<const char*>* stop_flag() const { return &stop_; }
 
   // Thread-safe: table and sweep report from worker threads.
-  void Report(double fraction) {
-    std::lock_guard<std::mutex> lock(mu_);
-    if (error_) return;
-    py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) {
-      error_.emplace();
-      stop_.store("signal");
-      return;
-    }
-    if (progress_.is_none()) return;
-    try {
-      progress_(fraction);
-    } catch (py::error_already_set& e) {
-      error_ = std::move(e);
-      stop_.store("signal");
-    }
-  }
-  void Report(const std::string& label, double fraction) {
-    std::lock_guard<std::mutex> lock(mu_);
-    if (error_) return;
-    py::gil_scoped_acquire gil;
-    if (PyErr_CheckSignals() != 0) {
-      error_.emplace();
-      stop_.store("signal");
-      return;
-    }
-    if (progress_.is_none()) return;
-    try {
-      progress_(label, fraction);
-    } catch (py::error_already_set& e) {
-      error_ = std::move(e);
-      stop_.store("signal");
-    }
-  }
+  void Report(double fraction) { Call(fraction); }
+  void Report(const std::string& label, double fraction) { Call(label, fraction); }
   // With the GIL held, after the run: raises what a callback or Ctrl-C raised.
   void RethrowIfAny() {
     if (error_) {
@@ -140,6 +108,27 @@ class Watch {
   }
 
  private:
+  // Calls the Python progress callback with args under the GIL; a pending signal (Ctrl-C) or an
+  // exception in the callback stops the run and is kept for rethrow.
+  template <class... Args>
+  void Call(const Args&... args) {
+    std::lock_guard<std::mutex> lock(mu_);
+    if (error_) return;
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() != 0) {
+      error_.emplace();
+      stop_.store("signal");
+      return;
+    }
+    if (progress_.is_none()) return;
+    try {
+      progress_(args...);
+    } catch (py::error_already_set& e) {
+      error_ = std::move(e);
+      stop_.store("signal");
+    }
+  }
+
   py::object progress_;
   std::atomic<const char*> stop_{nullptr};
   std::mutex mu_;
