@@ -30,7 +30,7 @@ GroundMotion Read(const std::string& path, RecordFormat format = RecordFormat::k
   return ReadGroundMotion(spec);
 }
 
-std::string FixtureDir() { return std::string(RTHS_EXCITATION_TEST_DIR) + "/data"; }
+std::string FixtureDir() { return RTHS_EXCITATION_TEST_DIR "/data"; }
 
 // ---------------------------------------------------------------- good files
 
