@@ -8,6 +8,7 @@
 #include <memory>
 #include <numbers>
 
+#include "rths/core/error.h"
 #include "rths/core/random.h"
 #include "rths/dampers/spencer_bouc_wen.h"
 
@@ -54,7 +55,7 @@ ForceRecord Sweep(double current, double seconds) {
 }
 
 ForceRecord Sine(double f_hz, double a, double current, double seconds) {
-  ForceRecord r = Empty(std::to_string(f_hz) + " Hz sine", seconds);
+  ForceRecord r = Empty(BandSineName(f_hz), seconds);
   const double w = 2 * kPi * f_hz;
   const int n = static_cast<int>(std::lround(seconds / kDt)) + 1;
   for (int i = 0; i < n; ++i) {
@@ -136,7 +137,7 @@ ModelScore Score(const DamperFactory& factory, const std::vector<FitParameter>& 
     for (std::size_t i = 0; i < f.size(); ++i) sum += (r.force[i] - f[i]) * (r.force[i] - f[i]);
     n += f.size();
     for (double hz : kBandHz) {
-      if (r.name == std::to_string(hz) + " Hz sine") {
+      if (r.name == BandSineName(hz)) {
         const std::size_t first = f.size() / 2;  // the second half: settled
         const double a_truth = HarmonicAmplitude(r.force, r.dt, hz, first);
         const double a_model = HarmonicAmplitude(f, r.dt, hz, first);
@@ -146,11 +147,13 @@ ModelScore Score(const DamperFactory& factory, const std::vector<FitParameter>& 
     }
   }
   m.validation_rmse_N = std::sqrt(sum / static_cast<double>(n));
-  m.band_amplitude_error = bands ? band / bands : 0.0;
+  if (bands) m.band_amplitude_error = band / bands;
   return m;
 }
 
 }  // namespace
+
+std::string BandSineName(double hz) { return std::to_string(hz) + " Hz sine"; }
 
 double HarmonicAmplitude(const std::vector<double>& x, double dt, double f_hz, std::size_t first) {
   double cc = 0, ss = 0, cs = 0, xc = 0, xs = 0, c1 = 0, s1 = 0, x1 = 0, n = 0;
@@ -186,10 +189,13 @@ std::vector<ForceRecord> TruthValidationRecords(const MrComparisonSpec& s) {
   return out;
 }
 
-MrComparisonResult CompareMrModels(const MrComparisonSpec& s) {
-  const std::vector<ForceRecord> id = TruthIdentificationRecords(s);
-  const std::vector<ForceRecord> val = TruthValidationRecords(s);
+MrComparisonResult CompareMrModelsOnRecords(const std::vector<ForceRecord>& id, const std::vector<ForceRecord>& val,
+                                            const MrFitSpec& s, bool in_sample) {
+  if (id.empty()) throw ConfigError("compare MR models: no identification records");
+  if (val.empty()) throw ConfigError("compare MR models: no validation records");
+  for (const ForceRecord& r : val) r.Validate();
   MrComparisonResult res;
+  res.in_sample = in_sample;
   double sq = 0;
   std::size_t n = 0;
   for (const ForceRecord& r : val)
@@ -200,7 +206,7 @@ MrComparisonResult CompareMrModels(const MrComparisonSpec& s) {
   o.global_evaluations = s.global_evaluations;
   o.local_evaluations = s.local_evaluations;
   o.seed = s.seed;
-  o.skip_s = 0.1;
+  o.skip_s = s.skip_s;
 
   // BMM: Table 2/3 bounds (F_f [0, 150] N, F_c [−50, 50] N, δ [0.05, 0.2], α [0.02, 0.04],
   // μ1 (0, 30] cP, K_mw [1, 2]e6 N/m), the τ1 cubic scaled in [0.2, 5].
@@ -208,12 +214,14 @@ MrComparisonResult CompareMrModels(const MrComparisonSpec& s) {
                                             {"mu1", 1e-3, 30e-3, true},     {"K_mw", 1e6, 2e6, false},
                                             {"delta", 0.05, 0.2, false},    {"alpha", 0.02, 0.04, false},
                                             {"tau1_scale", 0.2, 5.0, true}};
-  const dampers::BmmParams base = s.truth;
+  const dampers::BmmParams base = s.bmm_base ? *s.bmm_base : dampers::Seed003BmmParams();
+  base.Validate("BMM base", "parameters");
   const DamperFactory bmm = [base](const std::vector<double>& t) {
     return std::make_unique<dampers::BmmDamper>(BmmFrom(base, t));
   };
   if (s.progress) o.progress = [&](int e, double r) { s.progress("bmm", e, r); };
   res.bmm = Score(bmm, bmm_ps, FitDamperToRecords(bmm, id, bmm_ps, o), val);
+  res.bmm_fitted = BmmFrom(base, res.bmm.params);
 
   const dampers::SpencerBoucWenParams bw0 = BoucWenBase();
   std::vector<FitParameter> bw_ps;
@@ -229,6 +237,12 @@ MrComparisonResult CompareMrModels(const MrComparisonSpec& s) {
   return res;
 }
 
+MrComparisonResult CompareMrModels(const MrComparisonSpec& s) {
+  MrFitSpec fit = s;
+  if (!fit.bmm_base) fit.bmm_base = s.truth;
+  return CompareMrModelsOnRecords(TruthIdentificationRecords(s), TruthValidationRecords(s), fit, false);
+}
+
 nlohmann::json MrComparisonResult::ToJson() const {
   auto one = [](const ModelScore& m) {
     nlohmann::json p;
@@ -236,13 +250,15 @@ nlohmann::json MrComparisonResult::ToJson() const {
     return nlohmann::json{{"parameters", p},
                           {"fit_rmse_N", m.fit_rmse_N},
                           {"validation_rmse_N", m.validation_rmse_N},
-                          {"band_17_18Hz_amplitude_error", m.band_amplitude_error},
+                          {"band_17_18Hz_amplitude_error",
+                           m.band_amplitude_error ? nlohmann::json(*m.band_amplitude_error) : nlohmann::json()},
                           {"evaluations", m.evaluations}};
   };
   using S = Seed003Comparison;
   return {{"bmm", one(bmm)},
           {"bouc_wen", one(bouc_wen)},
           {"truth_validation_rms_N", truth_validation_rms_N},
+          {"validation", in_sample ? "in-sample" : "held-out"},
           {"seed003", {{"bmm_rmse_N", S::kBmmRmseN}, {"bouc_wen_rmse_N", S::kBoucWenRmseN},
                        {"bmm_band_error", S::kBmmBandError}, {"bouc_wen_band_error", S::kBoucWenBandError}}}};
 }
@@ -253,9 +269,9 @@ std::string MrComparisonResult::ToCsv() const {
       "model,validation_rmse_N,seed003_rmse_N,band_17_18Hz_amplitude_error_pct,seed003_band_error_pct,"
       "fit_rmse_N,evaluations,truth_validation_rms_N\n";
   auto row = [&](const char* name, const ModelScore& m, double seed_rmse, double seed_band) {
-    out += fmt::format("{},{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{:.6g}\n", name, m.validation_rmse_N, seed_rmse,
-                       100.0 * m.band_amplitude_error, 100.0 * seed_band, m.fit_rmse_N, m.evaluations,
-                       truth_validation_rms_N);
+    const std::string band = m.band_amplitude_error ? fmt::format("{:.6g}", 100.0 * *m.band_amplitude_error) : "";
+    out += fmt::format("{},{:.6g},{:.6g},{},{:.6g},{:.6g},{},{:.6g}\n", name, m.validation_rmse_N, seed_rmse, band,
+                       100.0 * seed_band, m.fit_rmse_N, m.evaluations, truth_validation_rms_N);
   };
   row("bmm", bmm, S::kBmmRmseN, S::kBmmBandError);
   row("bouc_wen", bouc_wen, S::kBoucWenRmseN, S::kBoucWenBandError);
@@ -264,23 +280,28 @@ std::string MrComparisonResult::ToCsv() const {
 
 std::string MrComparisonResult::ToText() const {
   using S = Seed003Comparison;
-  std::string out = fmt::format("{:<10}{:>22}{:>12}{:>26}{:>12}{:>16}{:>8}\n", "model", "validation RMSE [N]",
+  std::string out;
+  if (in_sample)
+    out += "*** IN-SAMPLE VALIDATION: the models are scored on their own identification records (no held-out\n"
+           "*** data was given); the validation RMSE is a fit quality, not a prediction error.\n";
+  out += fmt::format("{:<10}{:>22}{:>12}{:>26}{:>12}{:>16}{:>8}\n", "model", "validation RMSE [N]",
                                 "seed [N]", "17-18 Hz amp. error [%]", "seed [%]", "fit RMSE [N]", "evals");
   auto row = [&](const char* name, const ModelScore& m, double seed_rmse, double seed_band) {
-    out += fmt::format("{:<10}{:>22.1f}{:>12.1f}{:>26.1f}{:>12.1f}{:>16.1f}{:>8}\n", name, m.validation_rmse_N,
-                       seed_rmse, 100.0 * m.band_amplitude_error, 100.0 * seed_band, m.fit_rmse_N, m.evaluations);
+    const std::string band = m.band_amplitude_error ? fmt::format("{:.1f}", 100.0 * *m.band_amplitude_error) : "--";
+    out += fmt::format("{:<10}{:>22.1f}{:>12.1f}{:>26}{:>12.1f}{:>16.1f}{:>8}\n", name, m.validation_rmse_N,
+                       seed_rmse, band, 100.0 * seed_band, m.fit_rmse_N, m.evaluations);
   };
   row("BMM", bmm, S::kBmmRmseN, S::kBmmBandError);
   row("Bouc-Wen", bouc_wen, S::kBoucWenRmseN, S::kBoucWenBandError);
-  out += fmt::format("truth validation force RMS {:.1f} N (the scale of the RMSEs)\n", truth_validation_rms_N);
+  out += fmt::format("{} validation force RMS {:.1f} N (the scale of the RMSEs)\n", in_sample ? "in-sample" : "held-out",
+                     truth_validation_rms_N);
+  if (!bmm.band_amplitude_error && !bouc_wen.band_amplitude_error)
+    out += "17-18 Hz amplitude error: -- (the validation set has no 17, 17.5, 18 Hz band sines)\n";
   return out;
 }
 
 void WriteComparisonFiles(const MrComparisonResult& r, const MrComparisonSpec& s, const std::string& dir) {
-  namespace fs = std::filesystem;
-  fs::create_directories(dir);
-  nlohmann::json j = r.ToJson();
-  j["spec"] = {{"global_evaluations", s.global_evaluations},
+  const nlohmann::json spec = {{"global_evaluations", s.global_evaluations},
                {"local_evaluations", s.local_evaluations},
                {"seed", s.seed},
                {"noise_N", s.noise_N},
@@ -296,6 +317,15 @@ void WriteComparisonFiles(const MrComparisonResult& r, const MrComparisonSpec& s
       "{} + {} evaluations per model, seed {}\n",
       1e3 * s.effects.field_lag_s, s.effects.dahl_force, s.effects.moving_mass_kg, s.noise_N, s.truth.YieldStressAt(0.4),
       s.global_evaluations, s.local_evaluations, s.seed);
+  WriteComparisonFiles(r, spec, header, dir);
+}
+
+void WriteComparisonFiles(const MrComparisonResult& r, const nlohmann::json& spec, const std::string& header,
+                          const std::string& dir) {
+  namespace fs = std::filesystem;
+  fs::create_directories(dir);
+  nlohmann::json j = r.ToJson();
+  j["spec"] = spec;
   for (const auto& [name, text] : {std::pair<std::string, std::string>{"comparison.json", j.dump(2) + "\n"},
                                    {"comparison.csv", r.ToCsv()},
                                    {"comparison.txt", header + r.ToText()}}) {

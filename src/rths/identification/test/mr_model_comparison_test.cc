@@ -44,13 +44,15 @@ TEST(MrModelComparison, SmallBudgetRunScoresBothModels) {
   for (const ModelScore* m : {&r.bmm, &r.bouc_wen}) {
     EXPECT_TRUE(std::isfinite(m->validation_rmse_N));
     EXPECT_GT(m->validation_rmse_N, 0.0);
-    EXPECT_TRUE(std::isfinite(m->band_amplitude_error));
+    ASSERT_TRUE(m->band_amplitude_error.has_value());  // the validation set holds the band sines
+    EXPECT_TRUE(std::isfinite(*m->band_amplitude_error));
     EXPECT_EQ(m->params.size(), m->names.size());
     EXPECT_LE(m->evaluations, 20);
   }
   const auto j = r.ToJson();
   EXPECT_TRUE(j["bmm"]["validation_rmse_N"].is_number());
   EXPECT_EQ(j["seed003"]["bmm_rmse_N"], 55.7);
+  EXPECT_EQ(j["validation"], "held-out");
 }
 
 }  // namespace
@@ -96,7 +98,8 @@ TEST(MrModelComparison, WritesTheComparatorTableFiles) {
   EXPECT_NEAR(std::stod(w[1]), r.bouc_wen.validation_rmse_N, 1e-5 * r.bouc_wen.validation_rmse_N);
   EXPECT_EQ(std::stod(b[2]), 55.7);
   EXPECT_EQ(std::stod(w[2]), 103.1);
-  EXPECT_NEAR(std::stod(b[3]), 100 * r.bmm.band_amplitude_error, 1e-4 * (1 + 100 * r.bmm.band_amplitude_error));
+  ASSERT_TRUE(r.bmm.band_amplitude_error);
+  EXPECT_NEAR(std::stod(b[3]), 100 * *r.bmm.band_amplitude_error, 1e-4 * (1 + 100 * *r.bmm.band_amplitude_error));
   EXPECT_EQ(std::stod(b[4]), 7.5);
   EXPECT_EQ(std::stod(w[4]), 27.0);
   nlohmann::json j;
@@ -108,6 +111,55 @@ TEST(MrModelComparison, WritesTheComparatorTableFiles) {
   const std::string text((std::istreambuf_iterator<char>(txt)), std::istreambuf_iterator<char>());
   for (const char* part : {"BMM", "Bouc-Wen", "55.7", "103.1", "7.5", "27.0", "validation RMSE"})
     EXPECT_NE(text.find(part), std::string::npos) << part;
+}
+
+// Records without the 17-18 Hz band sines (here the identification sweeps, scored in-sample):
+// the band error is absent everywhere, never 0, and the result says in-sample.
+TEST(MrModelComparison, BandErrorIsAbsentWithoutTheBandSinesAndInSampleIsLabelled) {
+  MrComparisonSpec s;
+  s.currents = {0.3, 0.7};
+  s.sweep_seconds = 0.5;
+  s.global_evaluations = 6;
+  s.local_evaluations = 4;
+  const std::vector<ForceRecord> id = TruthIdentificationRecords(s);
+  const MrComparisonResult r = CompareMrModelsOnRecords(id, id, s, true);
+  EXPECT_TRUE(r.in_sample);
+  for (const ModelScore* m : {&r.bmm, &r.bouc_wen}) {
+    EXPECT_FALSE(m->band_amplitude_error.has_value());
+    EXPECT_GT(m->validation_rmse_N, 0.0);
+  }
+  const auto j = r.ToJson();
+  EXPECT_EQ(j["validation"], "in-sample");
+  EXPECT_TRUE(j["bmm"]["band_17_18Hz_amplitude_error"].is_null());
+  EXPECT_TRUE(j["bouc_wen"]["band_17_18Hz_amplitude_error"].is_null());
+  std::stringstream csv(r.ToCsv());
+  std::string header, row;
+  std::getline(csv, header);
+  for (const char* model : {"bmm", "bouc_wen"}) {
+    std::getline(csv, row);
+    const auto c = Cells(row);
+    ASSERT_EQ(c.size(), 8u) << row;
+    EXPECT_EQ(c[0], model);
+    EXPECT_EQ(c[3], "") << row;
+  }
+  const std::string text = r.ToText();
+  EXPECT_NE(text.find("IN-SAMPLE"), std::string::npos) << text;
+  EXPECT_NE(text.find("--"), std::string::npos) << text;
+  // The default base is the documented set: the fitted BMM keeps its geometry and τ1 cubic shape.
+  const dampers::BmmParams doc = dampers::Seed003BmmParams();
+  EXPECT_EQ(r.bmm_fitted.piston_area, doc.piston_area);
+  EXPECT_DOUBLE_EQ(r.bmm_fitted.yield_stress_cubic[2] / r.bmm_fitted.yield_stress_cubic[0],
+                   doc.yield_stress_cubic[2] / doc.yield_stress_cubic[0]);
+  EXPECT_EQ(r.bmm_fitted.friction_force, r.bmm.params[0]);
+  // A base with another shape of the cubic is kept as well.
+  MrFitSpec f = s;
+  dampers::BmmParams other = doc;
+  other.yield_stress_cubic = {20.0, 100.0, 3000.0, -1000.0};
+  f.bmm_base = other;
+  f.global_evaluations = 2;
+  f.local_evaluations = 0;
+  const MrComparisonResult o = CompareMrModelsOnRecords(id, id, f, true);
+  EXPECT_DOUBLE_EQ(o.bmm_fitted.yield_stress_cubic[1] / o.bmm_fitted.yield_stress_cubic[0], 5.0);
 }
 
 }  // namespace
