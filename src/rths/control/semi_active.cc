@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include "rths/core/error.h"
 
@@ -25,11 +26,18 @@ bool Valid(std::span<const double> y, std::size_t size) noexcept {
                         problem);
 }
 
+LiveGain ScaleGain() {
+  return {"desired_force_scale", "1",
+          "multiplier on the LQG desired damper force f_c, i.e. on the LQR gain (1: as designed; 0: current off)",
+          1.0, 0.0, kMaxDesiredForceScale};
+}
+
 }  // namespace
 
-PassiveController::PassiveController(std::string name, double current)
-    : name_(std::move(name)), current_(current) {
+PassiveController::PassiveController(std::string name, double current) : name_(std::move(name)) {
   if (!std::isfinite(current)) Bad(name_, "current", current, "must be finite (A)");
+  gains_ = LiveGainSet(name_, {{"passive_current", "A", "the constant coil current of the passive controller",
+                                current, std::min(0.0, current), std::max(kLiveCurrentLimit, current)}});
 }
 
 double PassiveController::desired_force() const noexcept {
@@ -39,10 +47,13 @@ double PassiveController::desired_force() const noexcept {
 ClippedOptimalController::ClippedOptimalController(std::string name,
                                                    std::shared_ptr<const LqgDesign> design,
                                                    double max_current)
-    : name_(std::move(name)), estimator_(std::move(design)), max_current_(max_current) {
+    : name_(std::move(name)), estimator_(std::move(design)) {
   if (!(max_current > 0.0) || !std::isfinite(max_current)) {
     Bad(name_, "max_current", max_current, "must be finite and > 0 A");
   }
+  gains_ = LiveGainSet(name_, {{"max_current", "A", "i_max of Eq. (19): the current when the clipped-optimal condition holds",
+                                max_current, 0.0, std::max(kLiveCurrentLimit, max_current)},
+                               ScaleGain()});
 }
 
 void ClippedOptimalController::Reset() {
@@ -57,8 +68,9 @@ double ClippedOptimalController::Update(std::span<const double> y) noexcept {
     ++faults_;
     return 0.0;
   }
-  desired_ = estimator_.DesiredDamperForce();
-  const double command = ClippedOptimalCurrent(desired_, y[ny - 1], max_current_);
+  const double max_current = gains_.Value(0);
+  desired_ = gains_.Value(1) * estimator_.DesiredDamperForce();
+  const double command = ClippedOptimalCurrent(desired_, y[ny - 1], max_current);
   estimator_.Advance(y);
   return command;
 }
@@ -100,6 +112,24 @@ OverDrivenBackDrivenController::OverDrivenBackDrivenController(
       (!(p.proportional_gain > 0.0) || !std::isfinite(p.proportional_gain))) {
     Bad(name_, "proportional_gain", p.proportional_gain, "must be finite and > 0 A/N");
   }
+  std::vector<LiveGain> g;
+  over_drive_index_ = static_cast<int>(g.size());
+  g.push_back({"over_drive_current", "A", "i_od: the current while the clipped-optimal condition holds (and the P-drive clamp)",
+               p.over_drive_current, 0.0, std::max(kLiveCurrentLimit, p.over_drive_current)});
+  back_drive_index_ = static_cast<int>(g.size());
+  g.push_back({"back_drive_current", "A", "i_bd: the reversed current that removes the field (0: no back-driving)",
+               p.back_drive_current, std::min(-kLiveCurrentLimit, p.back_drive_current), 0.0});
+  if (p.drive == OdbdParams::Drive::kProportional) {
+    gain_index_ = static_cast<int>(g.size());
+    g.push_back({"proportional_gain", "A/N", "k_p of the force-tracking drive i = clamp(k_p |f_c - F|, 0, i_od)",
+                 p.proportional_gain, 0.0, kMaxProportionalGainFactor * p.proportional_gain});
+  }
+  threshold_index_ = static_cast<int>(g.size());
+  g.push_back({"force_threshold", "N", "condition (c): no back-driving while |F| is below this force",
+               p.force_threshold, 0.0, std::max(kDamperCapacity, p.force_threshold)});
+  scale_index_ = static_cast<int>(g.size());
+  g.push_back(ScaleGain());
+  gains_ = LiveGainSet(name_, std::move(g));
   const double dt = estimator_.design().dt;
   min_engage_steps_ = static_cast<std::int64_t>(std::ceil(p.min_engage_time / dt - 1e-9));
 }
@@ -115,34 +145,38 @@ void OverDrivenBackDrivenController::Reset() {
 }
 
 double OverDrivenBackDrivenController::Step(double desired_force, double measured_force) noexcept {
+  // The live gains, each read once (the design values when unbound).
+  const double over_drive = gains_.Value(static_cast<std::size_t>(over_drive_index_));
+  const double back_drive = gains_.Value(static_cast<std::size_t>(back_drive_index_));
+  const double threshold = gains_.Value(static_cast<std::size_t>(threshold_index_));
   const double abs_force = std::abs(measured_force);
   double command = 0.0;
   if ((desired_force - measured_force) * measured_force > 0.0) {
     // Clipped-optimal "on": over-drive.
     if (params_.drive == OdbdParams::Drive::kBangBang) {
-      command = params_.over_drive_current;
+      command = over_drive;
     } else {
-      command = std::clamp(params_.proportional_gain * std::abs(desired_force - measured_force),
-                           0.0, params_.over_drive_current);
+      const double kp = gains_.Value(static_cast<std::size_t>(gain_index_));
+      command = std::clamp(kp * std::abs(desired_force - measured_force), 0.0, over_drive);
     }
     back_driving_ = false;
   } else if (back_driving_) {
     // Engaged: keep back-driving unless (c) or (a) disengages.
     ++engaged_steps_;
     min_abs_force_ = std::min(min_abs_force_, abs_force);
-    bool disengage = abs_force < params_.force_threshold;  // (c)
+    bool disengage = abs_force < threshold;  // (c)
     if (params_.rise_condition && engaged_steps_ >= min_engage_steps_ &&
         abs_force > min_abs_force_ + params_.rise_tolerance) {
       disengage = true;  // (a)
     }
     if (disengage) back_driving_ = false;
-    command = back_driving_ ? params_.back_drive_current : 0.0;
-  } else if (previous_command_ != 0.0 && abs_force >= params_.force_threshold) {
+    command = back_driving_ ? back_drive : 0.0;
+  } else if (previous_command_ != 0.0 && abs_force >= threshold) {
     // The current is being switched off from a non-zero level (b) with a large force (c).
     back_driving_ = true;
     engaged_steps_ = 0;
     min_abs_force_ = abs_force;
-    command = params_.back_drive_current;
+    command = back_drive;
   }
   previous_command_ = command;
   return command;
@@ -156,7 +190,7 @@ double OverDrivenBackDrivenController::Update(std::span<const double> y) noexcep
     back_driving_ = false;
     return 0.0;
   }
-  desired_ = estimator_.DesiredDamperForce();
+  desired_ = gains_.Value(static_cast<std::size_t>(scale_index_)) * estimator_.DesiredDamperForce();
   const double command = Step(desired_, y[ny - 1]);
   estimator_.Advance(y);
   return command;

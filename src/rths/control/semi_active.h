@@ -42,6 +42,30 @@
 //   rise tolerance = 1 kN (0.5 % of capacity), above load-cell noise, so (a) reacts to a real
 //     rise, not to measurement noise.
 //
+// Live gains (controller.h; the names are a contract, docs/dashboard.md). Ranges keep every
+// controller within the physical limits it is validated against, whatever an operator sets:
+//   the current driver clamps every command to |i| <= 7.5 A (dampers/current_driver.h i_max,
+//   the seed's over-/back-driving level), so every current gain ranges over [0, 7.5 A] (back-
+//   driving [−7.5 A, 0]); 2 × design would be no range at all for passive-off (0 A). A range
+//   is widened to hold the design value when a scenario configures one beyond it.
+//   PassiveController         passive_current      A    [0, 7.5]   the constant current
+//   ClippedOptimalController  max_current          A    [0, 7.5]   i_max of Eq. (19)
+//                             desired_force_scale  1    [0, 3]     s in i_max · H((s f_c − F) F)
+//   OverDrivenBackDriven...   over_drive_current   A    [0, 7.5]   i_od (and the P clamp)
+//                             back_drive_current   A    [−7.5, 0]  i_bd (0: never back-drives)
+//                             proportional_gain    A/N  [0, 10 k_p] controller 4 only
+//                             force_threshold      N    [0, 200 kN] condition (c)
+//                             desired_force_scale  1    [0, 3]     f_c → s f_c in every condition
+//   desired_force_scale multiplies the LQG desired force, i.e. the LQR gain K (s f_c = −s K ẑ / force_scale);
+//   desired_force() reports the scaled force. Up to 3: the force-tracking design's f_c mostly
+//   stays within the 200 kN capacity (lqg.h), so 3 × covers "more aggressive" up to the
+//   bang-bang regime (|f_c| ≫ capacity), where only the sign matters and a larger scale changes
+//   nothing; 0 turns the semi-active current off (f_c = 0 ⇒ H(−F²) = 0).
+//   proportional_gain up to 10 × its design value: the full 7.5 A is then reached at a 20 kN
+//   force error (10 % of capacity, below the 25 kN threshold of (c)), i.e. practically bang-bang;
+//   the command stays clamped to [0, i_od] at any gain. force_threshold up to the 200 kN
+//   capacity: above it back-driving never engages (condition (c) with the damper's whole range).
+//
 // Update(): allocation-free, never throws. A measurement vector of the wrong size or with a
 // non-finite entry commands 0 A, leaves the observer untouched and increments faults().
 #pragma once
@@ -63,6 +87,10 @@ inline constexpr double kOverDriveCurrent = 7.5;      // A, seed 002
 inline constexpr double kBackDriveCurrent = -7.5;     // A, seed 002
 inline constexpr double kBackDriveForceThreshold = 25e3;  // N, condition (c), seed 002
 inline constexpr double kDamperCapacity = 200e3;      // N, nominal, seed 002
+// Live-gain limits (see the header comment).
+inline constexpr double kLiveCurrentLimit = 7.5;        // A, the current driver's command clamp
+inline constexpr double kMaxDesiredForceScale = 3.0;    // desired_force_scale
+inline constexpr double kMaxProportionalGainFactor = 10.0;  // proportional_gain / design
 
 // Eq. (19): i_max · H((f_c − F) F), H(0) = 0.
 constexpr double ClippedOptimalCurrent(double desired_force, double measured_force,
@@ -75,12 +103,15 @@ class PassiveController final : public Controller {
   PassiveController(std::string name, double current);
   std::string_view name() const override { return name_; }
   void Reset() override {}
-  double Update(std::span<const double> y) noexcept override { return current_; }
+  // The design current, or the bound passive_current.
+  double Update(std::span<const double> y) noexcept override { return gains_.Value(0); }
   double desired_force() const noexcept override;
+  std::span<const LiveGain> live_gains() const override { return gains_.gains(); }
+  void BindGain(std::string_view gain, const std::atomic<double>* source) override { gains_.Bind(gain, source); }
 
  private:
   std::string name_;
-  double current_;
+  LiveGainSet gains_;  // passive_current
 };
 
 class ClippedOptimalController final : public Controller {
@@ -90,7 +121,10 @@ class ClippedOptimalController final : public Controller {
   std::string_view name() const override { return name_; }
   void Reset() override;
   double Update(std::span<const double> y) noexcept override;
+  // s · f_c of the last Update (s = desired_force_scale, 1 unless bound).
   double desired_force() const noexcept override { return desired_; }
+  std::span<const LiveGain> live_gains() const override { return gains_.gains(); }
+  void BindGain(std::string_view gain, const std::atomic<double>* source) override { gains_.Bind(gain, source); }
 
   const LqgEstimator& estimator() const { return estimator_; }
   std::uint64_t faults() const { return faults_; }
@@ -98,7 +132,7 @@ class ClippedOptimalController final : public Controller {
  private:
   std::string name_;
   LqgEstimator estimator_;
-  double max_current_;
+  LiveGainSet gains_;  // max_current, desired_force_scale
   double desired_ = 0.0;
   std::uint64_t faults_ = 0;
 };
@@ -127,15 +161,22 @@ class OverDrivenBackDrivenController final : public Controller {
   std::string_view name() const override { return name_; }
   void Reset() override;
   double Update(std::span<const double> y) noexcept override;
+  // s · f_c of the last Update (s = desired_force_scale, 1 unless bound).
   double desired_force() const noexcept override { return desired_; }
+  // over_drive_current, back_drive_current, force_threshold, [proportional_gain (controller 4)],
+  // desired_force_scale.
+  std::span<const LiveGain> live_gains() const override { return gains_.gains(); }
+  void BindGain(std::string_view gain, const std::atomic<double>* source) override { gains_.Bind(gain, source); }
 
-  // The pure switching logic of one step, from the desired and measured damper forces (N);
-  // Update() = estimator + Step(). Public so the conditions can be exercised by scripted
-  // force sequences.
+  // The pure switching logic of one step, from the desired (already scaled) and measured
+  // damper forces (N), with the live i_od, i_bd, k_p and threshold read once; Update() =
+  // estimator + desired_force_scale + Step(). Public so the conditions can be exercised by
+  // scripted force sequences.
   double Step(double desired_force, double measured_force) noexcept;
 
   bool back_driving() const { return back_driving_; }
   const LqgEstimator& estimator() const { return estimator_; }
+  // The configured (design) parameters; the live values are live_gains() / their sources.
   const OdbdParams& params() const { return params_; }
   std::uint64_t faults() const { return faults_; }
 
@@ -143,6 +184,9 @@ class OverDrivenBackDrivenController final : public Controller {
   std::string name_;
   LqgEstimator estimator_;
   OdbdParams params_;
+  LiveGainSet gains_;
+  // Indices into gains_ (kProportionalGain only with Drive::kProportional, else -1).
+  int over_drive_index_ = 0, back_drive_index_ = 0, threshold_index_ = 0, gain_index_ = -1, scale_index_ = 0;
   std::int64_t min_engage_steps_;
   double desired_ = 0.0;
   double previous_command_ = 0.0;
