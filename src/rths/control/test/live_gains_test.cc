@@ -316,11 +316,12 @@ TEST(LiveGains, UpdateWithBoundGainsAllocatesNothing) {
       all.back()->BindGain(g.name, sources.back().get());
     }
   }
+  const std::vector<Y>& ys = Measurements();  // built before counting
   double sink = 0.0;
   testing::AllocationCounter counter;
   for (int k = 0; k < 200; ++k) {
     for (auto& s : sources) s->store(s->load(std::memory_order_relaxed) * 0.999, std::memory_order_relaxed);
-    for (auto& c : all) sink += c->Update(Measurements()[static_cast<std::size_t>(k)]);
+    for (auto& c : all) sink += c->Update(ys[static_cast<std::size_t>(k)]);
   }
   EXPECT_EQ(counter.count(), 0u);
   EXPECT_TRUE(std::isfinite(sink));
