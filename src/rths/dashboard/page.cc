@@ -74,7 +74,7 @@ async function loadInfo() {
   const p = $("params"); p.innerHTML = "";
   for (const q of info.parameters) {
     const d = document.createElement("div");
-    d.innerHTML = `<span title="${q.description}">${q.name}</span> [${q.min}, ${q.max}${q.allow_nan ? ", null" : ""}] ` +
+    d.innerHTML = `<span title="${q.description}">${q.name}</span>${q.unit && q.unit !== "1" ? " (" + q.unit + ")" : ""} [${q.min}, ${q.max}${q.allow_nan ? ", null" : ""}] ` +
       `<input type="text" id="param-${q.name}" value="${q.value === null ? "null" : q.value}" style="width:60px">` +
       `<button id="set-${q.name}">set</button> <span id="value-${q.name}"></span>`;
     p.appendChild(d);

@@ -483,6 +483,7 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
                                      test.capacity(), static_cast<std::uint64_t>(test.parts().steps));
   const hybrid::StopInfo stop = test.stop();
   if (!realtime.is_null()) j["realtime"] = realtime;
+  if (o.live) j["live_parameters"] = LiveParametersJson(params);
   t_test = since(t_start);
   const auto& rec = test.recording();
   const double dt = test.parts().time.dt();

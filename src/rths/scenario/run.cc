@@ -103,14 +103,19 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
     test.SetLab(std::move(lab));
   }
 
-  // The live view's controls: the operator stop and, with a controller, `current_scale`.
+  // The live view's controls: the operator stop and, with a controller, `current_scale` and the
+  // controller's live gains (control/controller.h: each declared with its design value as the
+  // initial value and bound, so the controller reads it once per Update).
   runtime::ParameterRegistry params;
   LiveHooks hooks;
   if (o.live) {
-    if (test.parts().controller)
+    if (control::Controller* c = test.parts().controller.get()) {
       test.SetCurrentScale(params.Add("current_scale", "1",
                                       "multiplier on the controller's current command (1: as designed; 0: passive-off)",
                                       1.0, 0.0, 2.0));
+      for (const control::LiveGain& g : c->live_gains())
+        c->BindGain(g.name, params.Add(g.name, g.unit, g.description, g.design, g.min, g.max));
+    }
     hooks.parameters = &params;
     hooks.stop = [&test] { test.RequestStop("operator"); };
     hooks.phase = [&test] { return std::pair<int, const char*>(test.live_phase(), test.live_reason()); };
@@ -179,6 +184,7 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
                  {"wall_per_simulated_s", stop.time_s > 0 ? wall / stop.time_s : 0.0}};
   j["recording"] = {{"samples", test.recording().size()}, {"overflows", test.recording().overflows()}};
   if (!realtime.is_null()) j["realtime"] = realtime;
+  if (o.live) j["live_parameters"] = LiveParametersJson(params);
   if (remote) j["lab"] = LabJson(remote->client().stats(), o.lab);
   r.exit_code = stop.reason == "completed" ? 0 : 3;
 
@@ -199,6 +205,21 @@ const std::vector<std::string>& RunModes() {
 
 bool IsHybridKind(const Scenario& s) {
   return !IsCharacterization(s) && !IsRotorRtds(s) && !IsRailHil(s) && !IsRotorSteadyState(s);
+}
+
+nlohmann::json LiveParametersJson(const runtime::ParameterRegistry& params) {
+  nlohmann::json out = nlohmann::json::object();
+  auto num = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
+  for (const nlohmann::json& p : params.ToJson()) {
+    const std::string name = p["name"].get<std::string>();
+    const double initial = params.Find(name)->initial;
+    const double final_value = params.Get(name);
+    const bool changed = std::isnan(initial) != std::isnan(final_value) ||
+                         (!std::isnan(initial) && initial != final_value);
+    out[name] = {{"unit", p["unit"]}, {"min", p["min"]}, {"max", p["max"]}, {"initial", num(initial)},
+                 {"final", num(final_value)}, {"changed", changed}};
+  }
+  return out;
 }
 
 nlohmann::json SummaryHeader(const Scenario& s, std::string_view kind, std::string_view mode) {
@@ -386,6 +407,15 @@ std::string FormatSummary(const nlohmann::json& j) {
     for (const auto& [k, v] : t.items())
       if (v.is_number()) out += fmt::format(" {}={:.2f}", k, v.get<double>());
     out += "\n";
+  }
+  if (j.contains("live_parameters")) {
+    std::string changed;
+    for (const auto& [k, v] : j["live_parameters"].items()) {
+      if (!v.value("changed", false)) continue;
+      auto txt = [](const nlohmann::json& x) { return x.is_number() ? fmt::format("{:g}", x.get<double>()) : std::string("null"); };
+      changed += fmt::format(" {} {} -> {}", k, txt(v["initial"]), txt(v["final"]));
+    }
+    if (!changed.empty()) out += "live parameters changed:" + changed + "\n";
   }
   const auto& tm = j["timing"];
   out += fmt::format("compute: {:.3f} s wall, {:.0f} steps/s\n", tm["wall_s"].get<double>(), tm["steps_per_s"].get<double>());

@@ -12,6 +12,7 @@
 
 #include "rths/core/recording.h"
 #include "rths/lablink/udp_link.h"
+#include "rths/runtime/parameters.h"
 #include "rths/runtime/signal_files.h"
 #include "rths/runtime/telemetry.h"
 #include "rths/scenario/build.h"
@@ -75,6 +76,12 @@ bool IsHybridKind(const Scenario& s);
 // with it. Throws std::runtime_error naming the file when a write fails.
 void WriteRunFiles(const RunOptions& o, const Recording& rec, const runtime::SignalFileInfo& info,
                    RunResult& r);
+
+// summary.json "live_parameters" of a run with a live view: for each run-time parameter
+// (runtime/parameters.h; `current_scale`, the controller's live gains, `gamma`)
+// {"unit", "min", "max", "initial", "final", "changed"} (null for NaN, i.e. "not set"); changed
+// is final != initial (NaN equal to NaN). An empty registry gives an empty object.
+nlohmann::json LiveParametersJson(const runtime::ParameterRegistry& params);
 
 // Human-readable summary (what `rths run` prints).
 std::string FormatSummary(const nlohmann::json& summary);

@@ -8,6 +8,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "rths/actuators/first_order_delay_actuator.h"
+#include "rths/control/make_controller.h"
 #include "rths/control/semi_active.h"
 #include "rths/core/testing/limit_malloc.h"
 #include "rths/dampers/linear_viscous.h"
@@ -281,6 +282,42 @@ TEST(HybridTest, CurrentScaleMultipliesTheCommandAndThePhaseIsPublished) {
   }
   EXPECT_EQ(test.live_phase(), 2);
   EXPECT_STREQ(test.live_reason(), "failsafe:overrun");
+}
+
+// A live controller gain bound to an atomic (what `rths run --dashboard` does through the
+// parameter registry) reaches the command from the next step on: the clipped-optimal controller
+// commands 2.5 A or 0 (Eq. 19) and, once max_current is set to 0 after step 1500, exactly 0
+// from sample 1501 on, with the damper really carrying force throughout.
+TEST(HybridTest, LiveMaxCurrentZeroTurnsTheClippedOptimalCommandOffFromTheNextStep) {
+  const double rate = 1024;
+  TestParts p = BaseParts("cr", rate, 3000);
+  p.damper = std::make_unique<dampers::LinearViscous>(dampers::LinearViscousParams{2e6, 0});
+  control::ControllerDesignInputs in;
+  in.dt = 1.0 / rate;
+  p.controller = control::MakeController("clipped_optimal_bang_bang", in);
+  std::atomic<double> max_current{2.5};
+  p.controller->BindGain("max_current", &max_current);
+  HybridTest test(std::move(p));
+  for (int k = 0; k < 1500; ++k) ASSERT_TRUE(test.Step());
+  max_current.store(0.0, std::memory_order_relaxed);
+  while (test.Step()) {
+  }
+  ASSERT_EQ(test.stop().reason, "completed");
+  const auto i = test.recording().data(test.recording().Find("i_cmd"));
+  const auto f = test.recording().data(test.recording().Find("fm"));
+  ASSERT_EQ(i.size(), 3001u);
+  int on = 0;
+  for (std::size_t k = 1; k <= 1500; ++k) {
+    ASSERT_TRUE(i[k] == 0.0 || i[k] == 2.5) << k << " " << i[k];
+    on += i[k] == 2.5;
+  }
+  EXPECT_GT(on, 50);
+  double peak_force_after = 0;
+  for (std::size_t k = 1501; k <= 3000; ++k) {
+    ASSERT_EQ(i[k], 0.0) << k;
+    peak_force_after = std::max(peak_force_after, std::abs(f[k]));
+  }
+  EXPECT_GT(peak_force_after, 1e3);  // the loop kept running with a loaded damper
 }
 
 }  // namespace
