@@ -3,7 +3,9 @@
 
   1. no dashboard;
   2. --dashboard, nobody connected;
-  3. --dashboard with headless Chromium showing the page for the whole run (25 polls/s).
+  3. --dashboard with a plain HTTP client making the page's requests (/api/poll every 25 ms, the
+     page's default channels) from this script: the server's share of the cost, without a browser;
+  4. --dashboard with headless Chromium showing the page for the whole run (25 polls/s).
 
 Each is the building benchmark (synthetic ground motion) in realtime mode at --rate Hz for
 --duration s with --overrun-abort 0; the figures are summary.json's `realtime` block.
@@ -11,7 +13,7 @@ Each is the building benchmark (synthetic ground motion) in realtime mode at --r
 With --pin, the step thread is pinned to the last CPU (--rt-cpu) and everything else (the rest
 of rths: recorder, journal writer, dashboard server; chromedriver and Chromium) to the other CPUs
 (taskset), the way a lab would isolate the loop. The configurations are interleaved (one round
-of the three, --repeat rounds) so that slow drifts of the machine fall on all of them alike; the
+of the four, --repeat rounds) so that slow drifts of the machine fall on all of them alike; the
 last lines give each configuration's median and range.
 
 usage: bench/dashboard_overhead.py --rths build/apps/rths [--rate 1024] [--duration 20] [--repeat 1]
@@ -26,13 +28,32 @@ import statistics
 import subprocess
 import sys
 import tempfile
+import threading
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "apps", "test"))
 import dashboard_browser_test as bt  # noqa: E402  (the WebDriver client of the browser test)
 
 
-def run_once(rths, source, rate, duration, dashboard, browser, tmp, pin):
+def poll_loop(url, stop, counter):
+    """The page's requests without the page: /api/info once, then /api/poll every 25 ms."""
+    base = url.split("?")[0].rstrip("/")
+    info = json.loads(bt.http("GET", base + "/api/info")[1])
+    channels = ",".join(info.get("default_channels", [])[:4])
+    since = 0
+    while not stop.is_set():
+        t = time.time()
+        try:
+            code, body = bt.http("GET", f"{base}/api/poll?since={since}&channels={channels}", timeout=2)
+            if code == 200:
+                since = json.loads(body)["telemetry"].get("next", since)
+                counter[0] += 1
+        except Exception:
+            pass
+        stop.wait(max(0.0, 0.025 - (time.time() - t)))
+
+
+def run_once(rths, source, rate, duration, dashboard, browser, tmp, pin, poller=False):
     out = tempfile.mkdtemp(dir=tmp)
     others = []
     cmd = [rths, "run", os.path.join(source, "scenarios", "building_mr_benchmark.toml"),
@@ -47,10 +68,15 @@ def run_once(rths, source, rate, duration, dashboard, browser, tmp, pin):
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     wd, drv = None, None
     updates = None
+    poll_stop, poll_thread, polls = threading.Event(), None, [0]
     try:
         if dashboard:
             m = re.match(r"dashboard: (\S+) token (\S+)", p.stdout.readline())
             url = m.group(1)
+            if poller:
+                poll_thread = threading.Thread(target=poll_loop, args=(url, poll_stop, polls), daemon=True)
+                t0 = time.time()
+                poll_thread.start()
             if browser:
                 port = bt.free_port()
                 drv = subprocess.Popen(others + ["/usr/bin/chromedriver", f"--port={port}"], stdout=subprocess.DEVNULL,
@@ -63,6 +89,10 @@ def run_once(rths, source, rate, duration, dashboard, browser, tmp, pin):
                 t0 = time.time()
                 u0 = int(wd.text("#updates"))
         p.wait(timeout=duration + 120)
+        if poll_thread:
+            poll_stop.set()
+            poll_thread.join()
+            updates = polls[0] / (time.time() - t0)
         if wd:
             try:
                 updates = (int(wd.text("#updates")) - u0) / (time.time() - t0)
@@ -103,12 +133,15 @@ def main():
           f"{', step thread pinned to CPU %d, the rest to the others' % (os.cpu_count() - 1) if a.pin else ''}")
     print(f"{'configuration':34s} {'steps':>7s} {'overruns':>8s} {'lat p99':>8s} {'lat max':>8s} "
           f"{'cmp p99':>8s} {'cmp max':>8s} {'dropped':>7s} {'page/s':>6s}")
-    configs = (("no dashboard", False, False), ("dashboard, no browser", True, False),
-               ("dashboard + headless Chromium", True, True))
-    results = {name: [] for name, _, _ in configs}
+    configs = (("no dashboard", False, False, False), ("dashboard, no client", True, False, False),
+               ("dashboard + HTTP poller (40/s)", True, False, True),
+               ("dashboard + headless Chromium", True, True, False))
+    if a.pin:  # this script's poller thread keeps off the step thread's CPU too
+        os.sched_setaffinity(0, set(range(max(1, os.cpu_count() - 1))))
+    results = {c[0]: [] for c in configs}
     for _ in range(a.repeat):
-        for name, dash, browser in configs:
-            r = run_once(a.rths, a.source, a.rate, a.duration, dash, browser, tmp, a.pin)
+        for name, dash, browser, poller in configs:
+            r = run_once(a.rths, a.source, a.rate, a.duration, dash, browser, tmp, a.pin, poller)
             results[name].append(r)
             ups = f"{r['page_updates_per_s']:.1f}" if r["page_updates_per_s"] else "--"
             print(f"{name:34s} {r['steps']:7d} {r['overruns']:8d} {r['lat_p99']:8.1f} {r['lat_max']:8.1f} "
@@ -117,7 +150,7 @@ def main():
     if a.repeat > 1:
         print(f"\nmedian [min, max] over {a.repeat} interleaved rounds")
         print(f"{'configuration':34s} {'overruns':>18s} {'lat p99':>22s} {'cmp p99':>18s}")
-        for name, _, _ in configs:
+        for name, *_ in configs:
             rs = results[name]
             cell = lambda k, f: (f"{statistics.median(r[k] for r in rs):{f}} "
                                  f"[{min(r[k] for r in rs):{f}}, {max(r[k] for r in rs):{f}}]")
