@@ -37,6 +37,7 @@ std::string ParameterRegistry::Set(std::string_view name, double value) {
     if (p.name != name) continue;
     if (std::isnan(value) && p.allow_nan) {
       p.value.store(value, std::memory_order_relaxed);
+      p.sets.fetch_add(1, std::memory_order_relaxed);
       return "";
     }
     if (!std::isfinite(value))
@@ -45,6 +46,7 @@ std::string ParameterRegistry::Set(std::string_view name, double value) {
     if (value < p.min || value > p.max)
       return fmt::format("parameter {} = {}: outside the allowed range [{}, {}]", p.name, value, p.min, p.max);
     p.value.store(value, std::memory_order_relaxed);
+    p.sets.fetch_add(1, std::memory_order_relaxed);
     return "";
   }
   std::string known;
@@ -68,7 +70,8 @@ nlohmann::json ParameterRegistry::ToJson() const {
                  {"max", p.max},
                  {"initial", std::isnan(p.initial) ? nlohmann::json() : nlohmann::json(p.initial)},
                  {"value", std::isnan(v) ? nlohmann::json() : nlohmann::json(v)},
-                 {"allow_nan", p.allow_nan}});
+                 {"allow_nan", p.allow_nan},
+                 {"sets", p.sets.load(std::memory_order_relaxed)}});
   }
   return a;
 }

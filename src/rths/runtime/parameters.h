@@ -14,6 +14,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <deque>
 #include <string>
 #include <string_view>
@@ -29,6 +30,7 @@ class ParameterRegistry {
     double min = 0, max = 0, initial = 0;
     bool allow_nan = false;
     std::atomic<double> value{0.0};
+    std::atomic<std::uint64_t> sets{0};  // accepted Set calls (a value set and set back counts 2)
   };
 
   // Declares a parameter (configure time). Throws std::invalid_argument for a duplicate or empty
@@ -45,7 +47,7 @@ class ParameterRegistry {
 
   bool empty() const { return params_.empty(); }
   std::size_t size() const { return params_.size(); }
-  // [{"name","unit","description","min","max","initial","value" (null for NaN),"allow_nan"}]
+  // [{"name","unit","description","min","max","initial","value" (null for NaN),"allow_nan","sets"}]
   nlohmann::json ToJson() const;
 
  private:

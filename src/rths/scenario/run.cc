@@ -217,7 +217,7 @@ nlohmann::json LiveParametersJson(const runtime::ParameterRegistry& params) {
     const bool changed = std::isnan(initial) != std::isnan(final_value) ||
                          (!std::isnan(initial) && initial != final_value);
     out[name] = {{"unit", p["unit"]}, {"min", p["min"]}, {"max", p["max"]}, {"initial", num(initial)},
-                 {"final", num(final_value)}, {"changed", changed}};
+                 {"final", num(final_value)}, {"changed", changed}, {"sets", p["sets"]}};
   }
   return out;
 }

@@ -36,6 +36,12 @@ TEST(ParameterRegistry, SetKeepsTheRangeAndNamesTheProblem) {
   EXPECT_TRUE(std::isnan(g->load()));
   EXPECT_THROW(r.Add("gamma", "", "", 0.0, 0.0, 1.0), std::invalid_argument);
   EXPECT_THROW(r.Add("k", "", "", 3.0, 0.0, 1.0), std::invalid_argument);
+  // Accepted sets are counted, refused ones not: current_scale 0.5 (refused 2.5 and NaN), gamma
+  // 0.25 then NaN.
+  const nlohmann::json j = r.ToJson();
+  EXPECT_EQ(j[0]["sets"], 1);
+  EXPECT_EQ(j[1]["sets"], 2);
+  EXPECT_EQ(r.Find("current_scale")->sets.load(), 1u);
 }
 
 struct Summing final : runtime::RowConsumer {

@@ -53,7 +53,9 @@ TEST(LiveGainsScenario, EveryGainIsAParameterWithItsDesignValue) {
   EXPECT_TRUE(view.ended);
 
   // Without a live view there is no registry and no live_parameters block.
-  const RunResult plain = RunScenario(s, RunOptions{.write_signals = false});
+  RunOptions plain_options;
+  plain_options.write_signals = false;
+  const RunResult plain = RunScenario(s, plain_options);
   EXPECT_FALSE(plain.summary.contains("live_parameters"));
 }
 
@@ -107,6 +109,7 @@ TEST(LiveGainsScenario, MaxCurrentZeroMidRunTurnsTheCommandOffFromTheNextStep) {
   EXPECT_EQ(m["initial"], 2.5);
   EXPECT_EQ(m["final"], 0.0);
   EXPECT_TRUE(m["changed"].get<bool>());
+  EXPECT_EQ(m["sets"], 1);  // the refused 7.6 is not counted
   EXPECT_EQ(m["unit"], "A");
   EXPECT_FALSE(r.summary["live_parameters"]["desired_force_scale"]["changed"].get<bool>());
   EXPECT_NE(FormatSummary(r.summary).find("live parameters changed: max_current 2.5 -> 0"), std::string::npos)
