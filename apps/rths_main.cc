@@ -33,6 +33,7 @@
 #if RTHS_HAVE_DASHBOARD
 #include "rths/dashboard/dashboard.h"
 #endif
+#include "rths/scenario/rail_hil.h"
 #include "rths/scenario/rotor_rtds.h"
 #include "rths/runtime/journal.h"
 #include "rths/scenario/modes.h"
@@ -72,9 +73,9 @@ int CmdRun(const std::string& path, const std::vector<std::string>& sets, std::s
 #if RTHS_HAVE_DASHBOARD
   std::unique_ptr<rths::dashboard::Dashboard> dashboard;
   if (!dash.endpoint.empty()) {
-    if (!rths::scenario::IsHybridKind(s) && !rths::scenario::IsRotorRtds(s))
+    if (!rths::scenario::IsHybridKind(s) && !rths::scenario::IsRotorRtds(s) && !rths::scenario::IsRailHil(s))
       throw rths::ConfigError::At(s.path, "kind", fmt::format("\"{}\"", s.root["kind"].value_or(std::string())),
-                                  "--dashboard shows hybrid-test scenarios and kind rotor_rtds; this kind runs without a live view");
+                                  "--dashboard shows hybrid-test scenarios and kinds rotor_rtds and rail_hil; this kind runs without a live view");
     rths::dashboard::DashboardOptions d;
     d.endpoint = dash.endpoint;
     d.allow_remote = o.allow_remote;

@@ -83,7 +83,7 @@ double Skyhook::Update(double a_measured) noexcept {
   }
   primed_ = true;
   a_prev_ = a_measured;
-  f_d_ = -params_.c_sky * v_hat_;
+  f_d_ = -c_sky() * v_hat_;
   if (params_.max_force > 0.0) f_d_ = std::clamp(f_d_, -params_.max_force, params_.max_force);
   return f_d_;
 }

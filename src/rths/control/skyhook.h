@@ -31,6 +31,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <atomic>
 #include <complex>
 #include <cstdint>
 #include <string_view>
@@ -62,6 +63,14 @@ class Skyhook {
   double Update(double a_measured) noexcept;
 
   const SkyhookParams& params() const { return params_; }
+  // A live C_sky (N s/m) read once per Update (relaxed load; NaN or negative reads as
+  // params().c_sky); nullptr: params().c_sky. Configure time only.
+  void BindGain(const std::atomic<double>* c_sky) noexcept { c_sky_source_ = c_sky; }
+  double c_sky() const noexcept {
+    if (!c_sky_source_) return params_.c_sky;
+    const double c = c_sky_source_->load(std::memory_order_relaxed);
+    return c >= 0.0 ? c : params_.c_sky;  // false for NaN
+  }
   double velocity_estimate() const { return v_hat_; }            // ŷ_c' (m/s)
   double desired_force() const { return f_d_; }                   // F_d of Eq. (20) (N)
   double desired_rod_force() const { return -f_d_; }              // for a dampers::Damper (N)
@@ -80,6 +89,7 @@ class Skyhook {
   double v_hat_ = 0.0;
   double f_d_ = 0.0;
   std::uint64_t rejected_ = 0;
+  const std::atomic<double>* c_sky_source_ = nullptr;
 };
 
 }  // namespace rths::control

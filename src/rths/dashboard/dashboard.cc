@@ -256,8 +256,9 @@ void Dashboard::BeginRun(const runtime::LiveRun& run) {
     defaults.push_back(want);
   }
   if (defaults.empty()) {
-    // A default per layout: the interface of a hybrid test, the blend of a rotor RTDS test.
-    for (const char* c : {"xd", "xm", "fm", "i_cmd", "z", "x", "F_meas", "gamma"})
+    // A default per layout: the interface of a hybrid test, the blend of a rotor RTDS test, the
+    // forces and currents of a rail HIL test.
+    for (const char* c : {"xd", "xm", "fm", "i_cmd", "z", "x", "F_meas", "gamma", "f_desired", "f_measured", "i_coil"})
       if (std::find(names.begin(), names.end(), c) != names.end()) defaults.emplace_back(c);
     for (std::size_t c = 0; c < names.size() && defaults.size() < 4; ++c)
       if (names[c] != "t" && std::find(defaults.begin(), defaults.end(), names[c]) == defaults.end())

@@ -75,6 +75,8 @@ void RailHilTest::Reset() {
   stop_ = {};
   k_ = 0;
   stopped_ = false;
+  stop_requested_.store(nullptr, std::memory_order_relaxed);
+  live_reason_.store(nullptr, std::memory_order_relaxed);
   motion_ = {};
   f_spec_ = f_meas_ = f_des_ = i_cmd_ = i_act_ = a_meas_ = 0;
   RecordSample();
@@ -103,9 +105,13 @@ void RailHilTest::RecordSample() noexcept {
 
 bool RailHilTest::Step() noexcept {
   if (stopped_) return false;
-  if (k_ >= p_.steps) {
+  const char* why = stop_requested_.load(std::memory_order_relaxed);
+  if (!why && external_stop_) why = external_stop_->load(std::memory_order_relaxed);
+  if (!why && k_ >= p_.steps) why = "completed";
+  if (why) {
     stopped_ = true;
-    stop_ = {"completed", static_cast<double>(k_) * dt_, k_};
+    stop_ = {why, static_cast<double>(k_) * dt_, k_};
+    live_reason_.store(why, std::memory_order_relaxed);
     return false;
   }
   auto& veh = *p_.vehicle;
@@ -149,6 +155,7 @@ bool RailHilTest::Step() noexcept {
   if (!p_.specimen->healthy() || !std::isfinite(f_meas_) || !std::isfinite(veh.carbody_displacement())) {
     stopped_ = true;
     stop_ = {"failsafe:non_finite", static_cast<double>(k_) * dt_, k_};
+    live_reason_.store("failsafe:non_finite", std::memory_order_relaxed);
     return false;
   }
   return true;

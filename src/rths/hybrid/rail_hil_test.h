@@ -28,6 +28,7 @@
 // Step() allocates nothing, takes no lock, does no I/O and never throws (a test proves it).
 #pragma once
 
+#include <atomic>
 #include <cstddef>
 #include <functional>
 #include <memory>
@@ -81,7 +82,19 @@ class RailHilTest {
   StopInfo Run(const std::function<void(Tick, Tick)>& progress = {}, Tick progress_every = 0);
 
   const Recording& recording() const { return rec_; }
+  Recording& recording() { return rec_; }  // for a sink (journal, live view) before the run
   const StopInfo& stop() const { return stop_; }
+  std::size_t capacity() const { return rec_.capacity(); }
+
+  // Any thread: stop at the start of the next step with `reason` (a static string: "operator",
+  // "signal"); Step() then returns false and stop() says why. WatchStopFlag: the same through
+  // a flag another part of the program sets (Ctrl-C), read once per step.
+  void RequestStop(const char* reason) noexcept { stop_requested_.store(reason, std::memory_order_relaxed); }
+  void WatchStopFlag(const std::atomic<const char*>* flag) noexcept { external_stop_ = flag; }
+  // For a live view, any thread: 0 running, 2 stopped; live_reason() the stop reason once
+  // stopped, else null.
+  int live_phase() const noexcept { return live_reason() ? 2 : 0; }
+  const char* live_reason() const noexcept { return live_reason_.load(std::memory_order_relaxed); }
   const RailHilParts& parts() const { return p_; }
   double dt() const { return dt_; }
   Tick tick() const { return k_; }
@@ -95,6 +108,9 @@ class RailHilTest {
   StopInfo stop_;
   Tick k_ = 0;
   bool stopped_ = false;
+  std::atomic<const char*> stop_requested_{nullptr};
+  const std::atomic<const char*>* external_stop_ = nullptr;
+  std::atomic<const char*> live_reason_{nullptr};
   Motion motion_;
   double f_spec_ = 0, f_meas_ = 0, f_des_ = 0, i_cmd_ = 0, i_act_ = 0, a_meas_ = 0;
   struct Channels {

@@ -13,8 +13,10 @@
 #include "rths/core/error.h"
 #include "rths/excitation/track_irregularity.h"
 #include "rths/inverse/model_file.h"
+#include "rths/runtime/parameters.h"
 #include "rths/runtime/signal_files.h"
 #include "rths/scenario/build.h"
+#include "rths/scenario/modes.h"
 #include "rths/scenario/table_reader.h"
 
 namespace rths::scenario {
@@ -211,10 +213,27 @@ hybrid::RailHilParts RailHilSetup::MakeParts() const {
 RunResult RunRailHil(const Scenario& s, const RunOptions& o) {
   const RailHilSetup c = ReadRailHil(s);
   auto t0 = std::chrono::steady_clock::now();
-  hybrid::RailHilTest test(c.MakeParts());
-  std::function<void(Tick, Tick)> progress;
-  if (o.progress) progress = [&](Tick k, Tick n) { o.progress(n ? static_cast<double>(k) / n : 1.0); };
-  const hybrid::StopInfo stop = test.Run(progress, std::max<Tick>(1, static_cast<Tick>(c.duration_s * c.rate_hz) / 100));
+  hybrid::RailHilParts parts = c.MakeParts();
+  const auto steps = static_cast<std::uint64_t>(parts.steps);
+  // The live view's controls: the operator stop and the skyhook gain `c_sky`.
+  runtime::ParameterRegistry params;
+  if (o.live)
+    parts.skyhook->BindGain(params.Add("c_sky", "N s/m",
+                                       "skyhook gain C_sky of Eq. (20): desired force = C_sky x carbody velocity estimate",
+                                       c.skyhook.c_sky, 0.0, std::max(10.0 * c.skyhook.c_sky, 1e5)));
+  hybrid::RailHilTest test(std::move(parts));
+  test.WatchStopFlag(o.stop_flag);
+  LiveHooks hooks;
+  if (o.live) {
+    hooks.parameters = &params;
+    hooks.stop = [&test] { test.RequestStop("operator"); };
+    hooks.phase = [&test] { return std::pair<int, const char*>(test.live_phase(), test.live_reason()); };
+  }
+  // Virtual (as fast as possible) or realtime (paced by the clock, journal, live view).
+  StepLoop loop(o, s, c.rate_hz, test.recording(), hooks);
+  const nlohmann::json realtime = loop.Run([&] { return test.Step(); }, [&](const char* why) { test.RequestStop(why); },
+                                           test.capacity(), steps);
+  const hybrid::StopInfo stop = test.stop();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const Recording& rec = test.recording();
   auto ch = [&](const char* n) { return rec.data(rec.Find(n)); };
@@ -223,7 +242,7 @@ RunResult RunRailHil(const Scenario& s, const RunOptions& o) {
   const auto vk = hybrid::TrackingIndex(ch("v_c"), ch("v_c_hat"), i0);
 
   RunResult res;
-  res.summary = SummaryHeader(s, "rail_hil");
+  res.summary = SummaryHeader(s, "rail_hil", o.mode);
   nlohmann::json& j = res.summary;
   j["rate_hz"] = c.rate_hz;
   j["duration_s"] = c.duration_s;
@@ -254,11 +273,17 @@ RunResult RunRailHil(const Scenario& s, const RunOptions& o) {
                 {"current_command_A", PeakAbs(ch("i_cmd"))}, {"current_A", PeakAbs(ch("i_coil"))},
                 {"stroke_mm", PeakAbs(ch("d")) * 1e3}, {"carbody_disp_mm", PeakAbs(ch("y_c")) * 1e3}};
   j["timing"] = {{"wall_s", wall}, {"steps_per_s", wall > 0 ? static_cast<double>(rec.size()) / wall : 0.0}};
+  if (!realtime.is_null()) j["realtime"] = realtime;
+  if (o.live) j["live_parameters"] = LiveParametersJson(params);
+  if (!loop.journal_path().empty()) j["recording"]["journal_ring_overflows"] = loop.journal_overflows();
   res.exit_code = stop.reason == "completed" ? 0 : 3;
 
-  WriteRunFiles(o, rec,
-                {s.name, c.rate_hz, {{"kind", "rail_hil"}, {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}},
-                res);
+  runtime::SignalFileInfo sfi{s.name, c.rate_hz,
+                              {{"kind", "rail_hil"}, {"mode", o.mode}, {"stop_reason", std::string(stop.reason)},
+                               {"scenario_file", s.path}}};
+  if (loop.timing()) sfi.groups["realtime"] = loop.timing();
+  WriteRunFiles(o, rec, sfi, res);
+  loop.FinishJournal(std::string(stop.reason), o.write_signals && !o.out_dir.empty());
   return res;
 }
 

@@ -76,9 +76,9 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
   if (o.mode == "lab" && !IsHybridKind(s))
     throw ConfigError::At(s.path, "kind", fmt::format("\"{}\"", s.root["kind"].value_or(std::string())),
                           "--mode lab runs hybrid-test scenarios (the building benchmark and others without a kind); this kind runs in virtual or realtime mode");
-  if (o.mode == "realtime" && !IsHybridKind(s) && !IsRotorRtds(s))
+  if (o.mode == "realtime" && !IsHybridKind(s) && !IsRotorRtds(s) && !IsRailHil(s))
     throw ConfigError::At(s.path, "kind", fmt::format("\"{}\"", s.root["kind"].value_or(std::string())),
-                          "--mode realtime runs hybrid-test scenarios and kind rotor_rtds; this kind runs in virtual mode");
+                          "--mode realtime runs hybrid-test scenarios and kinds rotor_rtds and rail_hil; this kind runs in virtual mode");
   if (IsCharacterization(s)) return RunCharacterization(s, o);
   if (IsRotorRtds(s)) return RunRotorRtds(s, o);
   if (IsRailHil(s)) return RunRailHil(s, o);
@@ -260,6 +260,22 @@ void WriteRunFiles(const RunOptions& o, const Recording& rec, const runtime::Sig
   r.files.insert(r.files.begin(), sj);
 }
 
+namespace {
+
+// "live parameters changed: NAME initial -> final ..." for the summary text ("" when none).
+std::string LiveParametersChanged(const nlohmann::json& j) {
+  if (!j.contains("live_parameters")) return "";
+  std::string changed;
+  for (const auto& [k, v] : j["live_parameters"].items()) {
+    if (!v.value("changed", false)) continue;
+    auto txt = [](const nlohmann::json& x) { return x.is_number() ? fmt::format("{:g}", x.get<double>()) : std::string("null"); };
+    changed += fmt::format(" {} {} -> {}", k, txt(v["initial"]), txt(v["final"]));
+  }
+  return changed.empty() ? "" : "live parameters changed:" + changed + "\n";
+}
+
+}  // namespace
+
 std::string FormatSummary(const nlohmann::json& j) {
   std::string out;
   if (j.value("kind", "hybrid") == "rotor_steady_state") return FormatRotorSteadyStateSummary(j);
@@ -318,6 +334,7 @@ std::string FormatSummary(const nlohmann::json& j) {
                        j["peaks"]["measured_force_N"].get<double>(), j["peaks"]["current_A"].get<double>());
     out += fmt::format("carbody rms: velocity {:.2f} mm/s (estimate {:.2f} mm/s), acceleration {:.4f} m/s^2\n",
                        d(c["velocity_rms_m_s"]) * 1e3, d(c["velocity_estimate_rms_m_s"]) * 1e3, d(c["acceleration_rms_m_s2"]));
+    out += LiveParametersChanged(j);
     out += fmt::format("compute: {:.3f} s wall\n", j["timing"]["wall_s"].get<double>());
     return out;
   }
@@ -408,15 +425,7 @@ std::string FormatSummary(const nlohmann::json& j) {
       if (v.is_number()) out += fmt::format(" {}={:.2f}", k, v.get<double>());
     out += "\n";
   }
-  if (j.contains("live_parameters")) {
-    std::string changed;
-    for (const auto& [k, v] : j["live_parameters"].items()) {
-      if (!v.value("changed", false)) continue;
-      auto txt = [](const nlohmann::json& x) { return x.is_number() ? fmt::format("{:g}", x.get<double>()) : std::string("null"); };
-      changed += fmt::format(" {} {} -> {}", k, txt(v["initial"]), txt(v["final"]));
-    }
-    if (!changed.empty()) out += "live parameters changed:" + changed + "\n";
-  }
+  out += LiveParametersChanged(j);
   const auto& tm = j["timing"];
   out += fmt::format("compute: {:.3f} s wall, {:.0f} steps/s\n", tm["wall_s"].get<double>(), tm["steps_per_s"].get<double>());
   return out;

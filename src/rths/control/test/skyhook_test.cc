@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
+
 #include <cmath>
 #include <complex>
 
@@ -95,6 +97,32 @@ TEST(Skyhook, Equation20SignsClampAndFaults) {
   EXPECT_EQ(sky.rejected_samples(), 1u);
   EXPECT_TRUE(std::isfinite(sky.velocity_estimate()));
   EXPECT_NEAR(sky.velocity_estimate(), v, 1e-3);
+}
+
+// A bound gain source is C_sky of Eq. (20) at every Update; NaN or a negative value reads as the
+// configured gain, unbinding restores it.
+TEST(Skyhook, LiveGainIsTheGainOfEquation20) {
+  SkyhookParams p;
+  p.highpass_order = 1;
+  Skyhook sky(p, kDt);
+  std::atomic<double> c{2e4};
+  sky.BindGain(&c);
+  sky.Update(0.0);
+  for (int k = 0; k < 10; ++k) sky.Update(0.1);
+  EXPECT_DOUBLE_EQ(sky.desired_force(), -2e4 * sky.velocity_estimate());
+  c.store(0.0);
+  sky.Update(0.1);
+  EXPECT_EQ(sky.desired_force(), 0.0);
+  c.store(std::nan(""));
+  sky.Update(0.1);
+  EXPECT_DOUBLE_EQ(sky.desired_force(), -p.c_sky * sky.velocity_estimate());
+  c.store(-5.0);
+  sky.Update(0.1);
+  EXPECT_DOUBLE_EQ(sky.desired_force(), -p.c_sky * sky.velocity_estimate());
+  c.store(3e4);
+  sky.BindGain(nullptr);
+  sky.Update(0.1);
+  EXPECT_DOUBLE_EQ(sky.desired_force(), -p.c_sky * sky.velocity_estimate());
 }
 
 TEST(Skyhook, BadParametersNameTheKey) {
