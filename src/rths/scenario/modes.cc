@@ -268,7 +268,15 @@ nlohmann::json StepLoop::Run(const std::function<bool()>& step, const std::funct
   if (o_.progress) o_.progress(1.0);
   nlohmann::json j = rep.ToJson();
   j["overrun_abort_after"] = o_.abort_after_overruns;
+  realtime_ = j;
   return j;
+}
+
+void StepLoop::Report(nlohmann::json& summary, runtime::SignalFileInfo& signals) const {
+  if (!realtime_.is_null()) summary["realtime"] = realtime_;
+  if (o_.live && hooks_.parameters) summary["live_parameters"] = LiveParametersJson(*hooks_.parameters);
+  if (journal_) summary["recording"]["journal_ring_overflows"] = journal_overflows();
+  if (timing()) signals.groups["realtime"] = timing();
 }
 
 std::uint64_t StepLoop::journal_overflows() const {

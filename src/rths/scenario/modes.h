@@ -22,6 +22,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
 
 #include "rths/core/recording.h"
 #include "rths/hybrid/lab_side.h"
@@ -68,6 +69,17 @@ struct LiveHooks {
   std::function<std::pair<int, const char*>()> phase;
 };
 
+// The hooks of a test that has RequestStop(const char*), live_phase() and live_reason()
+// (HybridTest, RotorRtdsTest, RailHilTest), with its parameters.
+template <class Test>
+LiveHooks LiveHooksFor(Test& test, runtime::ParameterRegistry* parameters) {
+  LiveHooks h;
+  h.parameters = parameters;
+  h.stop = [&test] { test.RequestStop("operator"); };
+  h.phase = [&test] { return std::pair<int, const char*>(test.live_phase(), test.live_reason()); };
+  return h;
+}
+
 // Steps a test to its end in the mode of `o` ("virtual": as fast as possible; "realtime" and
 // "lab": on the real-time executive at rate_hz, with the journal when o.out_dir is set).
 //   step():  one loop step, false when the test has stopped;
@@ -82,6 +94,11 @@ class StepLoop {
   ~StepLoop();
   nlohmann::json Run(const std::function<bool()>& step, const std::function<void(const char*)>& trip,
                      std::uint64_t max_steps, std::uint64_t progress_steps);
+  // After Run, before FinishJournal: what the loop knows goes into the run's files —
+  // summary.json `realtime` (realtime/lab), `live_parameters` (with a live view and
+  // parameters), `recording.journal_ring_overflows` (with a journal); signals.h5's /realtime
+  // group (the per-step figures).
+  void Report(nlohmann::json& summary, runtime::SignalFileInfo& signals) const;
   // After the run: records the stop in the journal, closes it, and removes it once signals.h5
   // has been written (call with the written flag); then ends the live view's run.
   void FinishJournal(const std::string& stop_reason, bool h5_written);
@@ -99,6 +116,7 @@ class StepLoop {
   Recording& rec_;
   std::string journal_path_;
   Recording timing_;
+  nlohmann::json realtime_;  // Run's result
   struct Journal;
   std::unique_ptr<Journal> journal_;
   // The live view's side.

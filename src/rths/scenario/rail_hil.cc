@@ -223,15 +223,9 @@ RunResult RunRailHil(const Scenario& s, const RunOptions& o) {
                                        c.skyhook.c_sky, 0.0, std::max(10.0 * c.skyhook.c_sky, 1e5)));
   hybrid::RailHilTest test(std::move(parts));
   test.WatchStopFlag(o.stop_flag);
-  LiveHooks hooks;
-  if (o.live) {
-    hooks.parameters = &params;
-    hooks.stop = [&test] { test.RequestStop("operator"); };
-    hooks.phase = [&test] { return std::pair<int, const char*>(test.live_phase(), test.live_reason()); };
-  }
   // Virtual (as fast as possible) or realtime (paced by the clock, journal, live view).
-  StepLoop loop(o, s, c.rate_hz, test.recording(), hooks);
-  const nlohmann::json realtime = loop.Run([&] { return test.Step(); }, [&](const char* why) { test.RequestStop(why); },
+  StepLoop loop(o, s, c.rate_hz, test.recording(), o.live ? LiveHooksFor(test, &params) : LiveHooks{});
+  loop.Run([&] { return test.Step(); }, [&](const char* why) { test.RequestStop(why); },
                                            test.capacity(), steps);
   const hybrid::StopInfo stop = test.stop();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -273,15 +267,12 @@ RunResult RunRailHil(const Scenario& s, const RunOptions& o) {
                 {"current_command_A", PeakAbs(ch("i_cmd"))}, {"current_A", PeakAbs(ch("i_coil"))},
                 {"stroke_mm", PeakAbs(ch("d")) * 1e3}, {"carbody_disp_mm", PeakAbs(ch("y_c")) * 1e3}};
   j["timing"] = {{"wall_s", wall}, {"steps_per_s", wall > 0 ? static_cast<double>(rec.size()) / wall : 0.0}};
-  if (!realtime.is_null()) j["realtime"] = realtime;
-  if (o.live) j["live_parameters"] = LiveParametersJson(params);
-  if (!loop.journal_path().empty()) j["recording"]["journal_ring_overflows"] = loop.journal_overflows();
   res.exit_code = stop.reason == "completed" ? 0 : 3;
 
   runtime::SignalFileInfo sfi{s.name, c.rate_hz,
                               {{"kind", "rail_hil"}, {"mode", o.mode}, {"stop_reason", std::string(stop.reason)},
                                {"scenario_file", s.path}}};
-  if (loop.timing()) sfi.groups["realtime"] = loop.timing();
+  loop.Report(j, sfi);
   WriteRunFiles(o, rec, sfi, res);
   loop.FinishJournal(std::string(stop.reason), o.write_signals && !o.out_dir.empty());
   return res;

@@ -468,22 +468,15 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
   test.WatchStopFlag(o.stop_flag);
   // The live view's controls: the operator stop and `gamma` (null/NaN: follow the γ-ramp).
   runtime::ParameterRegistry params;
-  LiveHooks hooks;
-  if (o.live) {
+  if (o.live)
     test.SetGammaOverride(params.Add("gamma", "1",
                                      "γ of the blend F_fb = (1 − γ) F_num + γ F_meas; null follows the scenario's γ-ramp",
                                      std::nan(""), 0.0, 1.0, /*allow_nan=*/true));
-    hooks.parameters = &params;
-    hooks.stop = [&test] { test.RequestStop("operator"); };
-    hooks.phase = [&test] { return std::pair<int, const char*>(test.live_phase(), test.live_reason()); };
-  }
   // Virtual or realtime (the identification sweep and the prediction above run virtually).
-  StepLoop loop(o, s, c.rate_hz, test.recording(), hooks);
-  nlohmann::json realtime = loop.Run([&] { return test.Step(); }, [&](const char* why) { test.RequestStop(why); },
+  StepLoop loop(o, s, c.rate_hz, test.recording(), o.live ? LiveHooksFor(test, &params) : LiveHooks{});
+  loop.Run([&] { return test.Step(); }, [&](const char* why) { test.RequestStop(why); },
                                      test.capacity(), static_cast<std::uint64_t>(test.parts().steps));
   const hybrid::StopInfo stop = test.stop();
-  if (!realtime.is_null()) j["realtime"] = realtime;
-  if (o.live) j["live_parameters"] = LiveParametersJson(params);
   t_test = since(t_start);
   const auto& rec = test.recording();
   const double dt = test.parts().time.dt();
@@ -600,9 +593,8 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
   j["recording"] = {{"samples", rec.size()}, {"overflows", rec.overflows()}};
   res.exit_code = stop.reason == "completed" ? 0 : 3;
 
-  if (!loop.journal_path().empty()) j["recording"]["journal_ring_overflows"] = loop.journal_overflows();
   runtime::SignalFileInfo sfi{s.name, c.rate_hz, {{"kind", "rotor_rtds"}, {"mode", o.mode}, {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}};
-  if (loop.timing()) sfi.groups["realtime"] = loop.timing();
+  loop.Report(j, sfi);
   WriteRunFiles(o, rec, sfi, res);
   loop.FinishJournal(std::string(stop.reason), o.write_signals && !o.out_dir.empty());
   if (!o.out_dir.empty() && c.scan_enabled) {

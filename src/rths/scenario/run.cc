@@ -107,7 +107,6 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
   // controller's live gains (control/controller.h: each declared with its design value as the
   // initial value and bound, so the controller reads it once per Update).
   runtime::ParameterRegistry params;
-  LiveHooks hooks;
   if (o.live) {
     if (control::Controller* c = test.parts().controller.get()) {
       test.SetCurrentScale(params.Add("current_scale", "1",
@@ -116,14 +115,11 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
       for (const control::LiveGain& g : c->live_gains())
         c->BindGain(g.name, params.Add(g.name, g.unit, g.description, g.design, g.min, g.max));
     }
-    hooks.parameters = &params;
-    hooks.stop = [&test] { test.RequestStop("operator"); };
-    hooks.phase = [&test] { return std::pair<int, const char*>(test.live_phase(), test.live_reason()); };
   }
 
   auto t0 = std::chrono::steady_clock::now();
-  StepLoop loop(o, s, info.rate_hz, test.recording(), hooks);
-  nlohmann::json realtime = loop.Run([&] { return test.Step(); }, [&](const char* why) { test.RequestTrip(why); },
+  StepLoop loop(o, s, info.rate_hz, test.recording(), o.live ? LiveHooksFor(test, &params) : LiveHooks{});
+  loop.Run([&] { return test.Step(); }, [&](const char* why) { test.RequestTrip(why); },
                                      test.capacity(), static_cast<std::uint64_t>(steps));
   if (remote) remote->Close();
   hybrid::StopInfo stop = test.stop();
@@ -183,16 +179,13 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
                  {"steps_per_s", wall > 0 ? static_cast<double>(test.tick()) / wall : 0.0},
                  {"wall_per_simulated_s", stop.time_s > 0 ? wall / stop.time_s : 0.0}};
   j["recording"] = {{"samples", test.recording().size()}, {"overflows", test.recording().overflows()}};
-  if (!realtime.is_null()) j["realtime"] = realtime;
-  if (o.live) j["live_parameters"] = LiveParametersJson(params);
   if (remote) j["lab"] = LabJson(remote->client().stats(), o.lab);
   r.exit_code = stop.reason == "completed" ? 0 : 3;
 
-  if (!loop.journal_path().empty()) j["recording"]["journal_ring_overflows"] = loop.journal_overflows();
   runtime::SignalFileInfo sfi{s.name, info.rate_hz,
                               {{"control", info.control}, {"setup", info.setup}, {"mode", o.mode},
                                {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}};
-  if (loop.timing()) sfi.groups["realtime"] = loop.timing();
+  loop.Report(j, sfi);
   WriteRunFiles(o, test.recording(), sfi, r);
   loop.FinishJournal(std::string(stop.reason), o.write_signals && !o.out_dir.empty());
   return r;
