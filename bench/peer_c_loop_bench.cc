@@ -112,9 +112,9 @@ void PrepareSetup() {
   FILE* f = std::fopen(st.record.c_str(), "w");
   std::fprintf(f, "# synthetic motion of %s (RTHS_BENCH_EXCITATION=synthetic): t [s], a [g]\n",
                Inputs().scenario.c_str());
-  for (std::size_t k = 0; k < b.parts.ground_accel.size(); ++k)
+  for (std::size_t k = 0; k < b.building->ground_accel().size(); ++k)
     std::fprintf(f, "%.17g %.17g\n", b.parts.time.TimeOf(static_cast<rths::Tick>(k)),
-                 b.parts.ground_accel[k] / 9.80665);
+                 b.building->ground_accel()[k] / 9.80665);
   std::fclose(f);
   st.overrides = rths::bench::WithOverrides(
       {"control=passive_on", "setup=sim", "excitation.source=record",

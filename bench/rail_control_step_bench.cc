@@ -11,7 +11,7 @@
 #include <cmath>
 #include <string>
 
-#include "rths/hybrid/rail_interface.h"
+#include "rths/hybrid/loop_parts.h"
 #include "rths/control/fuzzy_pi_current.h"
 #include "rths/control/skyhook.h"
 #include "rths/inverse/model_file.h"
@@ -53,7 +53,11 @@ BENCHMARK(BM_RailVehicleStep);
 
 // Skyhook + current loop + vehicle, the desired rod force mapped to a current by a plain
 // saturation (stand-in for the inverse model, which is benchmarked with it in item 5).
-const rths::hybrid::RailInterfaceScaling kScale{};  // the seed's ×6 (hybrid/rail_interface.h)
+const rths::hybrid::InterfaceScaling kScale{1.0, 6.0};  // the seed's ×6 (hybrid/loop_parts.h)
+// The rail vehicle's conventions (hybrid/rail_substructure.h): the carbody feels −s × the rod
+// force, and a desired carbody force F_d is asked of the damper as the rod force −F_d / s.
+double ToVehicle(double rod_force) { return -kScale.ToModelForce(rod_force); }
+double ToDamper(double carbody_force) { return kScale.ToSpecimenForce(-carbody_force); }
 
 void BM_SkyhookCurrentLoopVehicleStep(benchmark::State& state) {
   rths::control::Skyhook sky(rths::control::SkyhookParams{}, kDt);
@@ -66,9 +70,9 @@ void BM_SkyhookCurrentLoopVehicleStep(benchmark::State& state) {
     const double y = 0.004 * std::sin(0.01 * k), y1 = 0.004 * std::sin(0.01 * (k + 1));
     car.Step(y, y1, f, f);
     sky.Update(car.carbody_acceleration());
-    const double i_cmd = std::clamp(std::abs(kScale.ToDamper(sky.desired_force())) / 1250.0, 0.0, 1.0);
+    const double i_cmd = std::clamp(std::abs(ToDamper(sky.desired_force())) / 1250.0, 0.0, 1.0);
     const double i = loop.Advance(i_cmd);
-    f = kScale.ToVehicle(1250.0 * i * (car.DamperElongationRate() > 0 ? 1.0 : -1.0));
+    f = ToVehicle(1250.0 * i * (car.DamperElongationRate() > 0 ? 1.0 : -1.0));
     ++k;
     benchmark::DoNotOptimize(f);
   }
@@ -89,12 +93,12 @@ void Cycle(benchmark::State& state, const char* file, bool vehicle) {
     const double y = 0.004 * std::sin(0.01 * k), y1 = 0.004 * std::sin(0.01 * (k + 1));
     double a = Accel(k);
     if (vehicle) {
-      car.Step(y, y1, kScale.ToVehicle(f_meas), kScale.ToVehicle(f_meas));
+      car.Step(y, y1, ToVehicle(f_meas), ToVehicle(f_meas));
       a = car.carbody_acceleration();
     }
     sky.Update(a);
     const double v = 0.05 * std::cos(0.01 * k);
-    const double i_cmd = inv->Current(kScale.ToDamper(sky.desired_force()), i, f_meas, v);
+    const double i_cmd = inv->Current(ToDamper(sky.desired_force()), i, f_meas, v);
     i = loop.Advance(i_cmd);
     f_meas = 400.0 * i * (v > 0 ? 1.0 : -1.0);  // a stand-in specimen reading
     ++k;

@@ -1,82 +1,116 @@
-// rths hybrid: one real-time hybrid test wired together and stepped — the only place that knows
-// the loop order.
+// rths hybrid: one real-time hybrid test — the one loop every test kind steps, and the only place
+// that knows the loop order. A test is made of parts (loop_parts.h): a numerical substructure,
+// the lab side (actuator, specimen, sensors), a force blend, a semi-active chain, an envelope
+// monitor; the building of seed 002, the rotor blade of seed 000 and the rail vehicle of seed 003
+// are substructures, and any part combines with any other.
 //
-// Loop order for the step t_k -> t_{k+1} (all quantities at t_k known; seed 002 Fig. 1 and the
-// DESIGN loop):
-//   1. excitation: x''_g at t_{k+1};
-//   2. numerical substructure, first half: the integrator predicts x_{k+1} (and v_{k+1}) from
-//      p_k = G f_k − M L x''_g,k and the estimate p̂_{k+1} = G f_k − M L x''_g,k+1 (explicit-
-//      displacement schemes ignore p̂; the others integrate the whole step with it, which is a
-//      one-step lag on the specimen force);
-//   3. target interface motion at specimen scale: d_t = s_d · (−Gᵀ x_{k+1});
-//   4. transfer system: with an actuator, the compensator turns d_t into a command from the last
-//      measured displacement and current, the actuator advances one step loaded by the specimen
-//      force, and the specimen sees the achieved motion; with direct coupling (setup "sim") the
-//      specimen sees d_t exactly;
-//   5. specimen: the damper integrates `damper_substeps` substeps with the imposed motion
-//      interpolated and the current command i_k held;
-//   6. instrumentation: LVDT and load cell (noise, quantization) give x_m, F_m;
-//   7. numerical substructure, second half: Correct with p_{k+1} = G s_f F_m − M L x''_g,k+1;
-//   8. controller: y_{k+1} = [x''_abs (n), d, F_m] → current command i_{k+1};
-//   9. failsafe, then record sample k+1.
-// Steps 4 (the actuator part) to 6 are the lab side (lab_side.h): the emulated lab in this
-// process, or an `rths lab` process over the lab link; the compensator stays on the model side.
+// Loop order for the step t_k -> t_{k+1} (all quantities at t_k known; seed 002 Fig. 1, seed 000
+// Fig. 4, seed 003 Fig. 12, and the DESIGN loop):
+//   1. excitation and numerical substructure, first half (Substructure::Predict): the model
+//      advances to t_{k+1} with the fed-back force of t_k held (the building: p_k = G f_k −
+//      M L x''_g,k and, for schemes that integrate the whole step, the estimate p̂_{k+1} =
+//      G f_k − M L x''_g,k+1; the blade: one RK4 step; the vehicle: one exact step with the
+//      track linear over the step);
+//   2. interface kinematics and scaling: the target motion at the specimen's scale, d_t =
+//      s_d × the substructure's interface motion; where the substructure gives the displacement
+//      only, the velocity and acceleration are backward differences of d_t (BDF2 and its 4-point
+//      analogue, both second order; first order until the history fills);
+//   3. compensator (with an actuator): the command from the target, the last measured
+//      displacement and the coil current; with direct coupling the command is the target;
+//   4. lab side (lab_side.h): the actuator advances one step, the specimen integrates its
+//      substeps (or the rig co-simulates it), the LVDT and the load cell read x_m, F_m — in this
+//      process (EmulatedLab) or in an `rths lab` process over the lab link;
+//   5. force blend: the force to feed back, F_fb = F_m (no blend) or seed 000's
+//      (1 − γ) F_num + γ F_m;
+//   6. numerical substructure, second half (Substructure::Correct) with s_f × F_fb;
+//   7. semi-active chain: the damper current over the next step from the substructure's sensors
+//      and the lab's readings at t_{k+1};
+//   8. envelope monitor (the actuator's capacity utilization), failsafe on what a rig controller
+//      sees (x_m, the rod velocity, F_m, the tracking error x_m − d_t, the substructure's
+//      response), then sample k+1 is recorded.
 //
 // Safe stop: when the failsafe trips, the loop does not stop at once. For `safe_ramp_s` it keeps
 // stepping the lab with the actuator held at its last measured position and the damper current
 // ramped linearly to zero, the numerical model frozen (the samples are recorded with
 // safe_ramp = 1); then it stops with the trip's reason, stop.time_s being the trip time. A lost
 // lab link (failsafe:link) cannot be ramped through: the loop stops at once and the rig holds on
-// its own (docs/lab-link.md).
+// its own (docs/lab-link.md). safe_ramp_s = 0 stops at the trip.
 // Step() allocates nothing, takes no lock and does no I/O (a test proves it).
 #pragma once
 
-#include <Eigen/Dense>
 #include <atomic>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "rths/actuators/actuator.h"
+#include "rths/actuators/performance_envelope.h"
 #include "rths/actuators/sensors.h"
 #include "rths/compensation/compensator.h"
-#include "rths/control/controller.h"
 #include "rths/core/recording.h"
 #include "rths/core/time.h"
 #include "rths/dampers/damper.h"
 #include "rths/hybrid/failsafe.h"
 #include "rths/hybrid/lab_side.h"
-#include "rths/integrators/structural_integrator.h"
-#include "rths/structures/linear_mdof.h"
+#include "rths/hybrid/loop_parts.h"
 
 namespace rths::hybrid {
 
-// Seed 002: damper displacement = structure displacement / 5; force into the structure =
-// measured force / 2. Applied in every setup, direct coupling included.
-struct InterfaceScaling {
-  double displacement = 0.2;
-  double force = 0.5;
+// The names (and descriptions) the loop's interface channels have in a kind's recording — the
+// signals.h5 contract its users read (docs/signals.md). An empty name is not recorded.
+struct ChannelName {
+  std::string name, description;
+};
+struct LoopChannels {
+  ChannelName target{"xd", "desired (target) interface displacement, specimen scale"};
+  ChannelName target_velocity{};
+  ChannelName command{"xc", "actuator command"};
+  ChannelName measured{"xm", "measured actuator displacement"};
+  ChannelName measured_true{};
+  ChannelName velocity{"vm", "actuator velocity"};
+  ChannelName force_true{"fd", "damper force (specimen, true)"};
+  ChannelName force_measured{"fm", "measured damper force (load cell, specimen scale)"};
+  ChannelName coil_current{"i_coil", "damper coil current"};
+  ChannelName force_fed_back{};
+  ChannelName safe_ramp{"safe_ramp", "1 while the safe stop after a failsafe trip holds the actuator and ramps the current to zero"};
+};
+
+// The actuator's capacity utilization against its envelope (seed 000 Fig. 9) from F_m and the
+// rod velocity: U = |F|/F_max + (v/v_max)²; the maximum and the fractions of steps above 0.5,
+// 0.75 and the envelope's limit.
+struct EnvelopeStats {
+  double max_utilization = 0.0;
+  Tick steps = 0, above_0p5 = 0, above_0p75 = 0, above_limit = 0;
+  double limit = 0.75;
+  double fraction_above_0p5() const { return steps ? static_cast<double>(above_0p5) / steps : 0.0; }
+  double fraction_above_0p75() const { return steps ? static_cast<double>(above_0p75) / steps : 0.0; }
+  double fraction_above_limit() const { return steps ? static_cast<double>(above_limit) / steps : 0.0; }
 };
 
 struct TestParts {
-  std::unique_ptr<structures::LinearMdof> structure;
-  std::unique_ptr<integrators::StructuralIntegrator> integrator;
-  std::unique_ptr<dampers::Damper> damper;                // null: no damper (uncontrolled)
+  std::unique_ptr<Substructure> substructure;              // required
+  std::unique_ptr<dampers::Damper> damper;                // null: no specimen (zero force)
+  int damper_substeps = 1;
   std::unique_ptr<actuators::Actuator> actuator;          // null: direct coupling
+  // The actuator advances the specimen itself (an actuators::RigActuator; the test attaches the
+  // specimen to it).
+  bool specimen_in_actuator = false;
   std::unique_ptr<compensation::Compensator> compensator;  // null: command = target
   std::unique_ptr<actuators::DisplacementSensor> lvdt;    // null: ideal
-  std::unique_ptr<actuators::LoadCell> load_cell;         // null: ideal
+  std::unique_ptr<ForceSensor> load_cell;                 // null: ideal
   std::unique_ptr<LabSide> lab;                           // null: EmulatedLab over the parts above
-  std::unique_ptr<control::Controller> controller;        // null: zero command
-  std::vector<double> ground_accel;                       // m/s^2 at t_k, k = 0..steps
+  std::unique_ptr<ForceBlend> blend;                      // null: F_fb = F_m
+  std::unique_ptr<SemiActive> semi_active;                // null: zero current
+  std::optional<actuators::PerformanceEnvelope> envelope;  // the utilization monitor (optional)
   TimeBase time{1024.0};
   Tick steps = 0;
-  int damper_substeps = 1;
   InterfaceScaling scaling;
   FailsafeConfig failsafe;
   double safe_ramp_s = 0.5;  // safe stop after a failsafe trip (0: stop at once)
+  LoopChannels channels;
 };
 
 struct StopInfo {
@@ -88,8 +122,15 @@ struct StopInfo {
   double safe_ramp_s = 0.0;  // length of the safe ramp that followed (0: none)
 };
 
+// The target interface motion at t = 0 (specimen side) of these parts: the substructure reset and
+// its target scaled (zero for a substructure whose target is differentiated). What an emulated
+// lab with direct coupling starts its specimen with (EmulatedLab::SetInitialMotion).
+Motion InitialTarget(TestParts& parts);
+
 class HybridTest {
  public:
+  // Throws std::invalid_argument when the substructure is missing, steps < 1, the excitation is
+  // shorter than the steps, or specimen_in_actuator is set without a RigActuator.
   explicit HybridTest(TestParts parts);
 
   // Back to t = 0 at rest; clears the recording.
@@ -106,11 +147,10 @@ class HybridTest {
   void RequestTrip(const char* reason) noexcept { trip_requested_ = reason; }
   // Also stop when *flag becomes non-null (e.g. set by a SIGINT handler to "signal").
   void WatchStopFlag(const std::atomic<const char*>* flag) noexcept { external_stop_ = flag; }
-  // A live multiplier on the controller's current command (the dashboard's `current_scale`,
-  // runtime/parameters.h), read once per step: i_cmd = scale · controller output (the damper's
-  // own current limits still apply). Null (the default): no multiplier. Not applied during the
-  // safe ramp, which ramps the last command to zero. Call before Run.
-  void SetCurrentScale(const std::atomic<double>* scale) noexcept { current_scale_ = scale; }
+  // The dashboard's live `current_scale` for the semi-active chain (SemiActive::SetCurrentScale).
+  void SetCurrentScale(const std::atomic<double>* scale) noexcept {
+    if (p_.semi_active) p_.semi_active->SetCurrentScale(scale);
+  }
 
   // Where the test is, for monitors on other threads: 0 running, 1 safe ramp after a trip,
   // 2 stopped; live_reason() is the trip reason during the ramp and the stop reason once
@@ -122,8 +162,11 @@ class HybridTest {
   Recording& recording() { return rec_; }  // e.g. to attach a sink (the journal) before Run
   const StopInfo& stop() const { return stop_; }
   const FailsafeWatch& failsafe_watch() const { return failsafe_.watch(); }
+  const EnvelopeStats& envelope_stats() const { return env_; }
   Tick tick() const { return k_; }
   const TestParts& parts() const { return p_; }
+  Substructure& substructure() { return *p_.substructure; }
+  const Substructure& substructure() const { return *p_.substructure; }
   bool has_damper() const { return p_.damper != nullptr; }
   bool has_transfer_system() const { return p_.actuator != nullptr; }
   // Replaces the lab side (e.g. by the lab-link client); call before Run. Resets the test.
@@ -132,31 +175,39 @@ class HybridTest {
   std::size_t capacity() const { return rec_.capacity(); }
 
  private:
+  void DeclareChannels();
   void RecordSample() noexcept;
   bool Finish(std::string_view reason) noexcept;  // sets stop_ and returns false
   bool SafeRampStep() noexcept;
   bool BeginSafeStop(std::string_view reason) noexcept;
+  bool StopRequested() noexcept;                   // a stop or trip asked for from outside
+  void TargetMotion() noexcept;                    // step 2
+  void ExchangeWithLab(double current) noexcept;   // steps 3-4 (sets lab_status_)
+  void SenseAndControl() noexcept;                 // step 7
+  void MonitorEnvelope() noexcept;
+  bool CheckAndRecord() noexcept;                  // step 8
 
   TestParts p_;
+  EmulatedLab* emulated_ = nullptr;  // the lab side, when it is the in-process one made here
   Recording rec_;
   StopInfo stop_;
   Failsafe failsafe_;
+  EnvelopeStats env_;
   Tick k_ = 0;
   bool stopped_ = false;
   std::atomic<const char*> stop_requested_{nullptr};
   std::atomic<const char*> trip_requested_{nullptr};
   const std::atomic<const char*>* external_stop_ = nullptr;
-  const std::atomic<double>* current_scale_ = nullptr;
   std::atomic<int> live_phase_{0};
   std::atomic<const char*> live_reason_{nullptr};
-  int n_ = 0;
 
   // Loop state at t_k.
-  Eigen::VectorXd p_k_, p_est_, p_next_, aabs_, y_;
-  Motion specimen_motion_;  // motion imposed on the damper at t_k (specimen scale)
+  std::vector<double> sensed_;   // the substructure's sensors (n_sensed values)
+  Motion target_;                // target interface motion, specimen scale
   double d_hist_[3] = {0, 0, 0};  // target interface displacement at t_k, t_{k-1}, t_{k-2}
-  double target_ = 0, command_ = 0, measured_x_ = 0, measured_f_ = 0, true_f_ = 0;
-  double current_cmd_ = 0, desired_force_ = 0;
+  double command_ = 0, measured_x_ = 0, measured_f_ = 0, fed_back_f_ = 0, current_ = 0;
+  double utilization_ = 0;
+  LabStatus lab_status_ = LabStatus::kOk;
   LabCommand lab_cmd_;
   LabFeedback lab_fb_;
   // Safe stop after a trip.
@@ -166,10 +217,10 @@ class HybridTest {
   Tick trip_tick_ = 0;
   bool in_ramp_ = false;
 
-  // Recording channel handles.
+  // Recording channel handles (-1: not recorded).
   struct Channels {
-    int t, ag, xd, xc, xm, vm, fd, fm, i_cmd, i_coil, f_des, safe;
-    std::vector<int> x, drift, v, aabs;
+    int t = -1, target = -1, target_v = -1, command = -1, measured = -1, measured_true = -1, velocity = -1,
+        force_true = -1, force_measured = -1, coil = -1, fed_back = -1, utilization = -1, safe = -1;
   } ch_{};
 };
 

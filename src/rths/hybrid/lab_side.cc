@@ -1,5 +1,9 @@
 #include "rths/hybrid/lab_side.h"
 
+#include <stdexcept>
+
+#include "rths/actuators/rig_actuator.h"
+
 namespace rths::hybrid {
 
 void ToArray(const LabCommand& c, std::span<double, 4> a) noexcept {
@@ -11,28 +15,37 @@ void ToArray(const LabCommand& c, std::span<double, 4> a) noexcept {
 
 LabCommand CommandFromArray(std::span<const double, 4> a) noexcept { return {a[0], a[1], a[2], a[3]}; }
 
-void ToArray(const LabFeedback& f, std::span<double, 6> a) noexcept {
+void ToArray(const LabFeedback& f, std::span<double, 7> a) noexcept {
   a[0] = f.displacement_m;
   a[1] = f.velocity_m_s;
   a[2] = f.acceleration_m_s2;
   a[3] = f.force_N;
   a[4] = f.force_true_N;
   a[5] = f.coil_current_A;
+  a[6] = f.displacement_true_m;
 }
 
-LabFeedback FeedbackFromArray(std::span<const double, 6> a) noexcept { return {a[0], a[1], a[2], a[3], a[4], a[5]}; }
+LabFeedback FeedbackFromArray(std::span<const double, 7> a) noexcept {
+  return {a[0], a[1], a[2], a[3], a[4], a[5], a[6]};
+}
 
 EmulatedLab::EmulatedLab(double dt, int damper_substeps, actuators::Actuator* actuator, dampers::Damper* damper,
-                         actuators::DisplacementSensor* lvdt, actuators::LoadCell* load_cell)
+                         actuators::DisplacementSensor* lvdt, ForceSensor* load_cell, bool specimen_in_actuator)
     : dt_(dt), substeps_(damper_substeps < 1 ? 1 : damper_substeps), actuator_(actuator), damper_(damper),
-      lvdt_(lvdt), load_cell_(load_cell) {}
+      lvdt_(lvdt), load_cell_(load_cell), specimen_in_actuator_(specimen_in_actuator) {
+  if (specimen_in_actuator_) {
+    auto* rig = dynamic_cast<actuators::RigActuator*>(actuator_);
+    if (!rig || !damper_) throw std::invalid_argument("EmulatedLab: specimen_in_actuator needs a RigActuator and a specimen");
+    rig->AttachSpecimen(damper_);
+  }
+}
 
 void EmulatedLab::Reset() {
   if (damper_) damper_->Reset();
   if (actuator_) actuator_->Reset();
   if (lvdt_) lvdt_->Reset();
   if (load_cell_) load_cell_->Reset();
-  specimen_motion_ = {};
+  specimen_motion_ = actuator_ ? Motion{} : initial_;
   true_f_ = 0;
 }
 
@@ -45,8 +58,11 @@ LabStatus EmulatedLab::Exchange(Tick, const LabCommand& cmd, LabFeedback& fb) no
   } else {
     next_motion = {cmd.displacement_m, cmd.velocity_m_s, cmd.acceleration_m_s2};
   }
-  // Specimen: substeps with the imposed motion interpolated and the current command held.
-  if (damper_) {
+  // Specimen: substeps with the imposed motion interpolated and the current command held (or the
+  // rig has co-simulated it).
+  if (specimen_in_actuator_) {
+    true_f_ = damper_->force();
+  } else if (damper_) {
     const double h = dt_ / substeps_;
     Motion m0 = specimen_motion_;
     for (int j = 1; j <= substeps_; ++j) {
@@ -66,6 +82,7 @@ LabStatus EmulatedLab::Exchange(Tick, const LabCommand& cmd, LabFeedback& fb) no
   fb.force_N = damper_ ? (load_cell_ ? load_cell_->Measure(true_f_, next_motion.a) : true_f_) : 0.0;
   fb.force_true_N = true_f_;
   fb.coil_current_A = damper_ ? damper_->current() : 0.0;
+  fb.displacement_true_m = next_motion.x;
   return LabStatus::kOk;
 }
 

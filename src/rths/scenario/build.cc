@@ -355,7 +355,7 @@ void ReadSensors(TableReader sen, double stroke, double load_cell, hybrid::TestP
   lc.sensor.seed = lvdt.seed + 1;
   sen.CheckUnknown();
   p.lvdt = std::make_unique<actuators::DisplacementSensor>(lvdt);
-  p.load_cell = std::make_unique<actuators::LoadCell>(lc);
+  p.load_cell = std::make_unique<hybrid::ForceSensorOf<actuators::LoadCell>>(actuators::LoadCell(lc));
 }
 
 // Checks every documented key of a lab table whose transfer system is not built (the setup's
@@ -494,8 +494,17 @@ LabOutcome ReadLab(TableReader& r, TestInfo& info, hybrid::TestParts& p, double 
   return out;
 }
 
+// The building's pieces while they are read; BuildTest makes them the substructure and the
+// semi-active chain at the end.
+struct BuildingPieces {
+  std::unique_ptr<structures::LinearMdof> structure;
+  std::unique_ptr<integrators::StructuralIntegrator> integrator;
+  std::vector<double> ground_accel;  // m/s^2 at t_k, k = 0..steps
+  std::unique_ptr<control::Controller> controller;
+};
+
 // [structure]: the numerical substructure and its integrator (the lab's, when its table sets one).
-void ReadStructure(TableReader st, hybrid::TestParts& p, TestInfo& info, const std::string& lab_integrator,
+void ReadStructure(TableReader st, BuildingPieces& p, TestInfo& info, const std::string& lab_integrator,
                    const std::string& file, double dt) {
   std::string preset = st.String("preset", "benchmark_3dof", {"benchmark_3dof", "custom"});
   structures::LinearMdofParams sp;
@@ -525,14 +534,15 @@ void ReadStructure(TableReader st, hybrid::TestParts& p, TestInfo& info, const s
 }
 
 // [controller]: the design inputs of the semi-active controllers.
-control::ControllerDesignInputs ReadControllerDesign(TableReader ctl, const hybrid::TestParts& p, double dt) {
+control::ControllerDesignInputs ReadControllerDesign(TableReader ctl, const BuildingPieces& p,
+                                                     const hybrid::InterfaceScaling& scaling, double dt) {
   control::ControllerDesignInputs ci;
   ci.building.m = p.structure->M();
   ci.building.c = p.structure->C();
   ci.building.k = p.structure->K();
   ci.building.g = p.structure->G();
   ci.building.l = p.structure->L();
-  ci.building.force_scale = p.scaling.force;
+  ci.building.force_scale = scaling.force;
   ci.dt = dt;
   ci.output_weight = ctl.Number("output_weight", ci.output_weight, 1e-12, 1e12);
   ci.bang_bang_force_weight = ctl.Number("r_bang_bang_paper", control::kBangBangForceWeightPaper, 1e-30, 1e12) * control::kPaperForceWeightToSi;
@@ -552,7 +562,8 @@ control::ControllerDesignInputs ReadControllerDesign(TableReader ctl, const hybr
 }
 
 // [failsafe]: the limits that stop the test, by default the lab's.
-void ReadFailsafe(TableReader fsr, const LabOutcome& lab, const TestInfo& info, hybrid::TestParts& p, double dt) {
+void ReadFailsafe(TableReader fsr, const LabOutcome& lab, const TestInfo& info, const std::vector<double>& ground_accel,
+                  hybrid::TestParts& p, double dt) {
   auto& fc = p.failsafe;
   const auto& lim = lab.lim;
   fc.stroke_m = fsr.Number("stroke_mm", lim.stroke / kMm, 1e-6, 1e6) * kMm;
@@ -575,14 +586,15 @@ void ReadFailsafe(TableReader fsr, const LabOutcome& lab, const TestInfo& info, 
   // Tracking and oscillation: the band edge from the ground motion actually applied (the
   // frequency below which 99 % of its power lies).
   double ag_max = 0.0;
-  for (double a : p.ground_accel) ag_max = std::max(ag_max, std::abs(a));
-  ReadFailsafeWatchKeys(fsr, fc, ag_max > 0 ? analysis::PowerBandwidth(p.ground_accel, dt, 0.99) : 0.0, info.rate_hz,
+  for (double a : ground_accel) ag_max = std::max(ag_max, std::abs(a));
+  ReadFailsafeWatchKeys(fsr, fc, ag_max > 0 ? analysis::PowerBandwidth(ground_accel, dt, 0.99) : 0.0, info.rate_hz,
                         force_default);
   fsr.CheckUnknown();
 }
 
 // The time base and the ground acceleration at every tick.
-void ReadTimeAndExcitation(const Scenario& s, TableReader& r, TestInfo& info, hybrid::TestParts& p) {
+void ReadTimeAndExcitation(const Scenario& s, TableReader& r, TestInfo& info, hybrid::TestParts& p,
+                           std::vector<double>& ground_accel) {
   info.rate_hz = r.Number("rate_hz", 1024.0, 10.0, 100000.0);
   auto duration = r.OptionalNumber("duration_s", 1e-3, 36000.0);
   p.time = TimeBase(info.rate_hz);
@@ -593,8 +605,8 @@ void ReadTimeAndExcitation(const Scenario& s, TableReader& r, TestInfo& info, hy
   if (p.steps < 1) r.Fail("duration_s", "gives no step at this rate");
   auto method = excitation::ParseResampleMethod(info.resample, s.path + ": excitation.resample");
   auto table = excitation::MakeGroundAccelerationTable(gm, p.time, method, info.duration_s);
-  p.ground_accel.resize(static_cast<std::size_t>(p.steps + 1));
-  for (Tick k = 0; k <= p.steps; ++k) p.ground_accel[static_cast<std::size_t>(k)] = table.At(k);
+  ground_accel.resize(static_cast<std::size_t>(p.steps + 1));
+  for (Tick k = 0; k <= p.steps; ++k) ground_accel[static_cast<std::size_t>(k)] = table.At(k);
 }
 
 }  // namespace
@@ -603,6 +615,7 @@ BuiltTest BuildTest(const Scenario& s) {
   BuiltTest b;
   TestInfo& info = b.info;
   hybrid::TestParts& p = b.parts;
+  BuildingPieces bld;
   TableReader r(&s.root, s.path, "");
   r.String("name", "");
   r.String("description", "");
@@ -610,14 +623,14 @@ BuiltTest BuildTest(const Scenario& s) {
   info.control = r.String("control", "passive_on", ControlNames());
   info.setup = r.String("setup", "sim");
   if (info.setup.empty()) r.Fail("setup", "must name a lab: \"sim\" or one of the [lab.NAME] tables");
-  ReadTimeAndExcitation(s, r, info, p);
+  ReadTimeAndExcitation(s, r, info, p, bld.ground_accel);
   const double dt = p.time.dt();
 
   // The lab's integrator overrides the structure's (the structure is built first: the controllers
   // and the transfer system's design need it).
   RequireSetupTable(r, info.setup);
   const std::string lab_integrator = r.Sub("lab").Sub(info.setup).String("integrator", "", IntegratorNames());
-  ReadStructure(r.Sub("structure"), p, info, lab_integrator, s.path, dt);
+  ReadStructure(r.Sub("structure"), bld, info, lab_integrator, s.path, dt);
 
   // Interface scaling.
   auto itf = r.Sub("interface");
@@ -627,10 +640,10 @@ BuiltTest BuildTest(const Scenario& s) {
 
   // Damper and controller.
   auto dm = r.Sub("damper");
-  const control::ControllerDesignInputs ci = ReadControllerDesign(r.Sub("controller"), p, dt);
+  const control::ControllerDesignInputs ci = ReadControllerDesign(r.Sub("controller"), bld, p.scaling, dt);
   if (info.control != "uncontrolled") {
     p.damper = BuildDamper(s, dm, &info.damper, &p.damper_substeps);
-    p.controller = control::MakeController(info.control, ci);
+    bld.controller = control::MakeController(info.control, ci);
   } else {
     for (const char* k : kDamperKeys) dm.Accept(k);
     dm.CheckUnknown();
@@ -638,8 +651,18 @@ BuiltTest BuildTest(const Scenario& s) {
 
   // Transfer system (the [lab.NAME] of the setup) and failsafe.
   const LabOutcome lab = ReadLab(r, info, p, dt);
-  ReadFailsafe(r.Sub("failsafe"), lab, info, p, dt);
+  ReadFailsafe(r.Sub("failsafe"), lab, info, bld.ground_accel, p, dt);
   r.CheckUnknown();
+
+  // The parts of the one loop: the building as the substructure, the controller as the
+  // semi-active chain.
+  const int floors = bld.structure->n();
+  b.controller = bld.controller.get();
+  if (bld.controller) p.semi_active = std::make_unique<hybrid::ControllerChain>(std::move(bld.controller), floors + 1);
+  auto building = std::make_unique<hybrid::BuildingSubstructure>(std::move(bld.structure), std::move(bld.integrator),
+                                                                 std::move(bld.ground_accel));
+  b.building = building.get();
+  p.substructure = std::move(building);
   return b;
 }
 

@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
+#include "rths/hybrid/building_substructure.h"
 #include "rths/hybrid/hybrid_test.h"
+#include "rths/hybrid/semi_active_chain.h"
 #include "rths/scenario/scenario.h"
 #include "rths/scenario/table_reader.h"
 
@@ -35,6 +37,10 @@ struct TestInfo {
 struct BuiltTest {
   hybrid::TestParts parts;
   TestInfo info;
+  // Observers into `parts` (they stay valid when the parts move into a HybridTest): the
+  // building substructure, and the controller of its semi-active chain (null: uncontrolled).
+  hybrid::BuildingSubstructure* building = nullptr;
+  control::Controller* controller = nullptr;
 };
 
 // The control names of seed 002 Table 1, in table order.

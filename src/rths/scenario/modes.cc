@@ -41,7 +41,7 @@ RemoteLab::RemoteLab(const std::string& endpoint, double rate_hz, const lablink:
 
 hybrid::LabStatus RemoteLab::Exchange(Tick k, const hybrid::LabCommand& cmd, hybrid::LabFeedback& fb) noexcept {
   std::array<double, 4> c{};
-  std::array<double, 6> f{};
+  std::array<double, hybrid::kLabFeedbackChannels.size()> f{};
   hybrid::ToArray(cmd, c);
   const lablink::Reply r = client_.Exchange(static_cast<std::uint64_t>(k), c, f);
   fb = hybrid::FeedbackFromArray(f);
@@ -314,13 +314,13 @@ class EmulatedRigHandler final : public lablink::RigHandler {
   explicit EmulatedRigHandler(BuiltTest b)
       : b_(std::move(b)),
         lab_(b_.parts.time.dt(), b_.parts.damper_substeps, b_.parts.actuator.get(), b_.parts.damper.get(),
-             b_.parts.lvdt.get(), b_.parts.load_cell.get()) {
+             b_.parts.lvdt.get(), b_.parts.load_cell.get(), b_.parts.specimen_in_actuator) {
     lab_.Reset();
   }
   void Step(std::uint64_t tick, std::span<const double> cmd, std::span<double> fb) override {
     hybrid::LabFeedback f;
     lab_.Exchange(static_cast<Tick>(tick), hybrid::CommandFromArray(cmd.first<4>()), f);
-    hybrid::ToArray(f, fb.first<6>());
+    hybrid::ToArray(f, fb.first<hybrid::kLabFeedbackChannels.size()>());
   }
 
  private:
@@ -399,7 +399,7 @@ int ServeSimApp(const Scenario& s, const LabServeOptions& o, double timeout_s, c
   } else if (!std::isnan(o.simapp_command)) {
     so.command = o.simapp_command;
     command_from = "--command";
-  } else if (auto* passive = dynamic_cast<control::PassiveController*>(b.parts.controller.get())) {
+  } else if (auto* passive = dynamic_cast<control::PassiveController*>(b.controller)) {
     so.command = passive->Update({});  // the passive case's current, whatever the measurements
     command_from = fmt::format("control = {}", b.info.control);
   } else {

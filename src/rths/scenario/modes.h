@@ -71,7 +71,7 @@ struct LiveHooks {
 };
 
 // The hooks of a test that has RequestStop(const char*), live_phase() and live_reason()
-// (HybridTest, RotorRtdsTest, RailHilTest), with its parameters.
+// (HybridTest), with its parameters.
 template <class Test>
 LiveHooks LiveHooksFor(Test& test, runtime::ParameterRegistry* parameters) {
   LiveHooks h;

@@ -128,7 +128,7 @@ RailHilSetup ReadRailHil(const Scenario& scen) {
   auto ve = r.Sub("vehicle");
   c.vehicle = structures::Seed003RailVehicle();
   c.vehicle.speed = ve.Number("speed_km_h", 150.0, 1e-3, 1000.0) / 3.6;
-  // The ×6 of seed 003 Sec. 4.2 is the loop's interface scale (hybrid/rail_interface.h), not the
+  // The ×6 of seed 003 Sec. 4.2 is the loop's interface scale (hybrid/loop_parts.h, InterfaceScaling), not the
   // vehicle's: the key keeps its place in [vehicle] (users' files name it so).
   c.scaling.force = ve.Number("force_scale", 6.0, 0.0, 1e6);
   ve.CheckUnknown();
@@ -187,55 +187,94 @@ RailHilSetup ReadRailHil(const Scenario& scen) {
   return c;
 }
 
-hybrid::RailHilParts RailHilSetup::MakeParts() const {
-  const double dt = 1.0 / rate_hz;
-  const auto steps = static_cast<Tick>(std::llround(duration_s * rate_hz));
-  hybrid::RailHilParts p;
-  p.vehicle = std::make_unique<structures::RailVehicleLateral>(vehicle, dt);
-  p.track.resize(static_cast<std::size_t>(steps) + 1);
-  if (track_input == "sweep") {
-    const double T = duration_s;
-    for (std::size_t i = 0; i < p.track.size(); ++i) {
+namespace {
+
+// y_r at t_n = n dt, n = 0..steps: the linear sweep of seed 003 or the FRA alignment.
+std::vector<double> MakeTrack(const RailHilSetup& c, double dt, Tick steps) {
+  std::vector<double> track(static_cast<std::size_t>(steps) + 1);
+  if (c.track_input == "sweep") {
+    const double T = c.duration_s;
+    for (std::size_t i = 0; i < track.size(); ++i) {
       const double t = dt * static_cast<double>(i);
-      p.track[i] = sweep_amplitude_m *
-                   std::sin(2 * std::numbers::pi * (sweep_f0_hz * t + 0.5 * (sweep_f1_hz - sweep_f0_hz) * t * t / T));
+      track[i] = c.sweep_amplitude_m *
+                 std::sin(2 * std::numbers::pi * (c.sweep_f0_hz * t + 0.5 * (c.sweep_f1_hz - c.sweep_f0_hz) * t * t / T));
     }
   } else {
-    auto spec = fra;
+    auto spec = c.fra;
     spec.dt = dt;
-    spec.duration = duration_s;
-    spec.speed = vehicle.speed;
+    spec.duration = c.duration_s;
+    spec.speed = c.vehicle.speed;
     auto tr = excitation::SynthesizeAlignment(spec);
-    for (std::size_t i = 0; i < p.track.size(); ++i) p.track[i] = i < tr.y_r.size() ? tr.y_r[i] : 0.0;
+    for (std::size_t i = 0; i < track.size(); ++i) track[i] = i < tr.y_r.size() ? tr.y_r[i] : 0.0;
   }
+  return track;
+}
+
+// The rail test's names of the loop's interface channels (docs/signals.md).
+hybrid::LoopChannels RailChannels() {
+  hybrid::LoopChannels ch;
+  ch.target = {"d_target", "damper stroke target y_c - y_f"};
+  ch.command = {};
+  ch.measured = {"d", "damper stroke achieved by the servo motor"};
+  ch.velocity = {"d_dot", "damper stroke rate achieved by the servo motor"};
+  ch.force_true = {"f_specimen", "true specimen rod force"};
+  ch.force_measured = {"f_measured", "load-cell rod force (damper side, before the x6)"};
+  ch.coil_current = {};
+  ch.safe_ramp = {};
+  return ch;
+}
+
+// Accelerometer → skyhook → inverse model → fuzzy PI current loop (seed 003 Fig. 12).
+std::unique_ptr<hybrid::SkyhookChain> MakeSkyhookChain(const RailHilSetup& c, double dt, RailHilSetup::Built& b) {
+  hybrid::SkyhookChainParts ch;
+  actuators::SensorParams acc;
+  acc.noise_sigma = c.accelerometer_noise_m_s2;
+  acc.seed = c.noise_seed + 1;
+  ch.accelerometer = std::make_unique<actuators::DisplacementSensor>(acc);
+  ch.skyhook = std::make_unique<control::Skyhook>(c.skyhook, dt);
+  ch.inverse = inverse::LoadInverseModel(c.inverse_file, dt);
+  if (ch.inverse->name() != c.inverse)
+    throw ConfigError::At(c.scenario.path, c.inverse == "lookup" ? "lookup_model" : "tf_bpnn_model",
+                          fmt::format("\"{}\"", c.inverse_file),
+                          fmt::format("holds a {} model, not {}", ch.inverse->name(), c.inverse));
+  ch.current_loop = std::make_unique<control::CurrentLoop>(c.current_controller, c.coil, dt);
+  ch.scaling = c.scaling;
+  b.skyhook = ch.skyhook.get();
+  b.inverse = ch.inverse.get();
+  return std::make_unique<hybrid::SkyhookChain>(std::move(ch));
+}
+
+}  // namespace
+
+RailHilSetup::Built RailHilSetup::MakeParts() const {
+  const TimeBase time(rate_hz);
+  const double dt = 1.0 / rate_hz;
+  const auto steps = static_cast<Tick>(std::llround(duration_s * rate_hz));
+  Built b;
+  hybrid::TestParts& p = b.parts;
+  p.substructure = std::make_unique<hybrid::RailSubstructure>(std::make_unique<structures::RailVehicleLateral>(vehicle, dt),
+                                                              MakeTrack(*this, dt, steps));
   if (servo_model == "first_order_delay") {
     actuators::FirstOrderDelayActuator::Params sp;
     sp.tau = servo_tau_s;
     sp.delay = servo_delay_s;
-    p.servo = std::make_unique<actuators::FirstOrderDelayActuator>(sp, dt);
+    p.actuator = std::make_unique<actuators::FirstOrderDelayActuator>(sp, dt);
   }
   p.failsafe = failsafe;
   p.scaling = scaling;
   std::string model;
-  p.specimen = BuildDamper(scenario, TableReader(scenario.root["damper"].as_table(), scenario.path, "damper"), &model,
-                           &p.specimen_substeps);
+  p.damper = BuildDamper(scenario, TableReader(scenario.root["damper"].as_table(), scenario.path, "damper"), &model,
+                         &p.damper_substeps);
   actuators::LoadCellParams lc;
   lc.sensor.noise_sigma = load_cell_noise_N;
   lc.sensor.seed = noise_seed;
-  p.load_cell = std::make_unique<actuators::LoadCell>(lc);
-  actuators::SensorParams acc;
-  acc.noise_sigma = accelerometer_noise_m_s2;
-  acc.seed = noise_seed + 1;
-  p.accelerometer = std::make_unique<actuators::DisplacementSensor>(acc);
-  p.skyhook = std::make_unique<control::Skyhook>(skyhook, dt);
-  p.inverse = inverse::LoadInverseModel(inverse_file, dt);
-  if (p.inverse->name() != inverse)
-    throw ConfigError::At(scenario.path, inverse == "lookup" ? "lookup_model" : "tf_bpnn_model",
-                          fmt::format("\"{}\"", inverse_file),
-                          fmt::format("holds a {} model, not {}", p.inverse->name(), inverse));
-  p.current_loop = std::make_unique<control::CurrentLoop>(current_controller, coil, dt);
+  p.load_cell = std::make_unique<hybrid::ForceSensorOf<actuators::LoadCell>>(actuators::LoadCell(lc));
+  p.semi_active = MakeSkyhookChain(*this, dt, b);
+  p.time = time;
   p.steps = steps;
-  return p;
+  p.safe_ramp_s = 0.0;  // the rail test stops at a trip (the servo holds on its own)
+  p.channels = RailChannels();
+  return b;
 }
 
 namespace {
@@ -297,15 +336,16 @@ FeasibleTracking TrackFeasible(const RailHilSetup& c, const Recording& rec, std:
 RunResult RunRailHil(const Scenario& s, const RunOptions& o) {
   const RailHilSetup c = ReadRailHil(s);
   auto t0 = std::chrono::steady_clock::now();
-  hybrid::RailHilParts parts = c.MakeParts();
-  const auto steps = static_cast<std::uint64_t>(parts.steps);
+  RailHilSetup::Built built = c.MakeParts();
+  const auto steps = static_cast<std::uint64_t>(built.parts.steps);
+  const inverse::InverseModel* inverse = built.inverse;
   // The live view's controls: the operator stop and the skyhook gain `c_sky`.
   runtime::ParameterRegistry params;
   if (o.live)
-    parts.skyhook->BindGain(params.Add("c_sky", "N s/m",
+    built.skyhook->BindGain(params.Add("c_sky", "N s/m",
                                        "skyhook gain C_sky of Eq. (20): desired force = C_sky x carbody velocity estimate",
                                        c.skyhook.c_sky, 0.0, std::max(10.0 * c.skyhook.c_sky, 1e5)));
-  hybrid::RailHilTest test(std::move(parts));
+  hybrid::HybridTest test(std::move(built.parts));
   test.WatchStopFlag(o.stop_flag);
   // Virtual (as fast as possible) or realtime (paced by the clock, journal, live view).
   StepLoop loop(o, s, c.rate_hz, test.recording(), o.live ? LiveHooksFor(test, &params) : LiveHooks{});
@@ -340,7 +380,7 @@ RunResult RunRailHil(const Scenario& s, const RunOptions& o) {
   j["failsafe"] = FailsafeSummary(test.parts().failsafe, test.failsafe_watch());
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
   const double seed_kappa = SeedKappa(c.inverse, c.temperature_C);
-  const FeasibleTracking ft = TrackFeasible(c, rec, i0, test.parts().inverse->i_max());
+  const FeasibleTracking ft = TrackFeasible(c, rec, i0, inverse->i_max());
   j["tracking"] = {{"kappa", num(tk.kappa)}, {"rmse_N", num(tk.rmse)}, {"window_start_s", c.settle_s},
                    {"samples", tk.samples}, {"seed_003_kappa", num(seed_kappa)},
                    {"kappa_feasible", num(ft.kappa_feasible)}, {"feasible_fraction", num(ft.feasible_fraction)},

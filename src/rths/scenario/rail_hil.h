@@ -1,6 +1,7 @@
 // rths scenario: the rail-vehicle MR-damper hardware-in-the-loop test of seed 003 Sec. 4
 // ("Test for inverse MR damper model", Eq. 19–21, Table 5), `kind = "rail_hil"` — every key is
-// documented in docs/scenarios.md; the loop is hybrid/rail_hil_test.h.
+// documented in docs/scenarios.md; the loop is hybrid/hybrid_test.h with the vehicle as its
+// substructure (hybrid/rail_substructure.h) and the skyhook chain (hybrid/semi_active_chain.h).
 //
 // A run: the track input (a 1.5–2 Hz, 4 mm linear sweep as in the seed, or the FRA class-5
 // alignment irregularity of excitation/track_irregularity.h) drives the half-vehicle model; the
@@ -21,7 +22,14 @@
 #include <vector>
 
 #include "rths/excitation/track_irregularity.h"
-#include "rths/hybrid/rail_hil_test.h"
+#include "rths/control/fuzzy_pi_current.h"
+#include "rths/control/skyhook.h"
+#include "rths/dampers/coil.h"
+#include "rths/hybrid/hybrid_test.h"
+#include "rths/hybrid/rail_substructure.h"
+#include "rths/hybrid/rail_tracking.h"
+#include "rths/hybrid/semi_active_chain.h"
+#include "rths/structures/rail_vehicle.h"
 #include "rths/scenario/run.h"
 #include "rths/scenario/table.h"
 
@@ -51,9 +59,17 @@ struct RailHilSetup {
   control::FuzzyPiCurrentParams current_controller;
   dampers::CoilParams coil;
   hybrid::FailsafeConfig failsafe;
-  hybrid::RailInterfaceScaling scaling;  // vehicle.force_scale: the ×6, vehicle per damper force
+  // vehicle.force_scale: the ×6, vehicle per damper force; the servo imposes the stroke 1:1.
+  hybrid::InterfaceScaling scaling{1.0, 6.0};
 
-  hybrid::RailHilParts MakeParts() const;  // a fresh test (loads the model file, builds the specimen)
+  // A fresh test (loads the model file, builds the specimen): the loop's parts, with observers
+  // into them (valid while the parts live, also inside a HybridTest).
+  struct Built {
+    hybrid::TestParts parts;
+    control::Skyhook* skyhook = nullptr;
+    const inverse::InverseModel* inverse = nullptr;
+  };
+  Built MakeParts() const;
 };
 
 RailHilSetup ReadRailHil(const Scenario& s);

@@ -120,19 +120,19 @@ double MaxAbsDiff(std::span<const double> a, std::span<const double> b) {
 }
 
 // First sample of the tracking window: γ = 1 if reached, else the γ-ramp start, else 0.
-std::size_t TrackingStart(const hybrid::RotorRtdsTest& t) {
+std::size_t TrackingStart(const hybrid::HybridTest& t, const hybrid::GammaRamp& gamma) {
   const auto& rec = t.recording();
-  const double full = t.parts().gamma.full_s();
+  const double full = gamma.full_s();
   const double dt = t.parts().time.dt();
   const double stop = rec.size() ? rec.data(rec.Find("t")).back() : 0.0;
   double t0 = full <= stop ? full : 0.0;
   return static_cast<std::size_t>(std::llround(t0 / dt));
 }
 
-double RunAndRmsError(hybrid::RotorRtdsTest& test, const std::atomic<const char*>* flag) {
+double RunAndRmsError(hybrid::HybridTest& test, const hybrid::GammaRamp& gamma, const std::atomic<const char*>* flag) {
   test.WatchStopFlag(flag);
   test.Run();
-  const std::size_t i0 = TrackingStart(test);
+  const std::size_t i0 = TrackingStart(test, gamma);
   return Rms(Tail(test.recording(), "z", i0), Tail(test.recording(), "x", i0));
 }
 
@@ -330,17 +330,43 @@ RotorRtdsSetup ReadRotorRtds(const Scenario& scen) {
   return c;
 }
 
-hybrid::RotorRtdsParts RotorRtdsSetup::MakeParts(double a, double b, double extra_delay_s,
+namespace {
+// The rotor test's names of the loop's interface channels (docs/signals.md).
+hybrid::LoopChannels RotorChannels() {
+  hybrid::LoopChannels ch;
+  ch.target = {"z", "target damper displacement L_D - L_D0 (numerical model)"};
+  ch.target_velocity = {"z_dot", "target piston velocity V_d (numerical model)"};
+  ch.command = {"command", "actuator command"};
+  ch.measured = {"x", "measured actuator displacement (LVDT)"};
+  ch.measured_true = {"x_true", "true actuator displacement"};
+  ch.velocity = {"v", "actuator piston velocity (true)"};
+  ch.force_true = {"F_specimen", "specimen force (true)"};
+  ch.force_measured = {"F_meas", "measured specimen force (load cell, compensated)"};
+  ch.coil_current = {};
+  ch.force_fed_back = {"F_fb", "force fed back to the blade"};
+  ch.safe_ramp = {};
+  return ch;
+}
+}  // namespace
+
+RotorRtdsSetup::Built RotorRtdsSetup::MakeParts(double a, double b, double extra_delay_s,
                                                 std::optional<double> duration) const {
-  hybrid::RotorRtdsParts p;
-  p.blade = std::make_unique<structures::RotorBlade>(blade.params);
-  p.forcing = blade.forcing;
-  std::string model;
-  p.specimen = MakeDamper(scenario, "damper", &model, &p.specimen_substeps);
-  p.numerical_damper = MakeDamper(scenario, "numerical_damper", &model, &p.numerical_substeps);
+  Built out;
+  hybrid::TestParts& p = out.parts;
   p.time = TimeBase(rate_hz);
   p.steps = p.time.StepsIn(duration.value_or(duration_s));
   if (p.steps < 1) throw ConfigError::At(scenario.path, "duration_s", fmt::format("{}", duration.value_or(duration_s)), "gives no step at this rate");
+  auto rotor = std::make_unique<hybrid::RotorSubstructure>(std::make_unique<structures::RotorBlade>(blade.params),
+                                                           blade.forcing, p.time);
+  out.rotor = rotor.get();
+  p.substructure = std::move(rotor);
+  std::string model;
+  p.damper = MakeDamper(scenario, "damper", &model, &p.damper_substeps);
+  int numerical_substeps = 1;
+  auto numerical = MakeDamper(scenario, "numerical_damper", &model, &numerical_substeps);
+  auto blend = std::make_unique<hybrid::GammaBlend>(std::move(numerical), numerical_substeps, gamma, p.time.dt());
+  out.blend = blend.get();
+  p.blend = std::move(blend);
   if (actuator_model != "none") {
     if (actuator_model == "rig") {
       p.actuator = actuators::MakeRigActuator(rig, p.time.dt());
@@ -355,12 +381,15 @@ hybrid::RotorRtdsParts RotorRtdsSetup::MakeParts(double a, double b, double extr
       comp = std::make_unique<DelayedCommand>(std::move(comp), extra_delay_s, p.time.dt());
     p.compensator = std::move(comp);
     p.lvdt = std::make_unique<actuators::DisplacementSensor>(lvdt);
-    p.load_cell = std::make_unique<actuators::InertiaCompensatedLoadCell>(load_cell);
+    p.load_cell = std::make_unique<hybrid::ForceSensorOf<actuators::InertiaCompensatedLoadCell>>(
+        actuators::InertiaCompensatedLoadCell(load_cell));
   }
-  p.gamma = gamma;
   p.envelope = envelope;
   p.failsafe = failsafe;
-  return p;
+  p.scaling = {1.0, 1.0};  // the full-size damper: the specimen is the blade's damper
+  p.safe_ramp_s = 0.0;     // the rotor test stops at a trip
+  p.channels = RotorChannels();
+  return out;
 }
 
 IdentificationResult IdentifyRig(const RotorRtdsSetup& c) {
@@ -374,8 +403,8 @@ IdentificationResult IdentifyRig(const RotorRtdsSetup& c) {
   const TimeBase tb(c.rate_hz);
   spec.Validate(c.scenario.path, "identification", tb.dt());
   // The emulated rig loaded by the specimen, LVDT noise: a fresh set of parts.
-  hybrid::RotorRtdsParts p = c.MakeParts(0.0, 1.0, 0.0, 1.0);
-  const auto fit = identification::IdentifyTransferSystem(*p.actuator, p.specimen.get(), p.lvdt.get(), spec, tb.dt());
+  hybrid::TestParts p = c.MakeParts(0.0, 1.0, 0.0, 1.0).parts;
+  const auto fit = identification::IdentifyTransferSystem(*p.actuator, p.damper.get(), p.lvdt.get(), spec, tb.dt());
   res.model = {fit.model.gain, fit.model.pole};
   res.r_squared = fit.r_squared;
   res.rms_error_m = fit.rms_error_m;
@@ -408,12 +437,12 @@ CrossingCheck MeasureCrossing(const RotorRtdsSetup& c, double a, double b, doubl
   const auto n_meas = static_cast<std::size_t>(std::llround(c.crossing_cycles * period / dt));
   if (n_meas < 2) return r;
   const std::size_t n = n_settle + n_meas + 1;
-  hybrid::RotorRtdsParts p = c.MakeParts(a, b, extra_delay_s, (n + 1) * dt);
+  hybrid::TestParts p = c.MakeParts(a, b, extra_delay_s, (n + 1) * dt).parts;
   const double ramp_s = 0.5 * c.crossing_settle_cycles * period;
   auto target = [&](std::size_t j) { return DwellTarget(c.crossing_amplitude_m, omega, ramp_s, j * dt); };
   if (p.compensator) p.compensator->Reset();
   const auto x = identification::DriveTransferSystem(
-      *p.actuator, p.specimen.get(), p.lvdt.get(), n, dt,
+      *p.actuator, p.damper.get(), p.lvdt.get(), n, dt,
       [&](std::size_t k, double xk) {
         const Motion t1 = target(k + 1);
         return p.compensator ? p.compensator->Command(t1, xk, 0.0) : t1.x;
@@ -452,8 +481,8 @@ CompensatorScan ScanCompensator(const RotorRtdsSetup& c, const FirstOrderTs& nom
     pt.lead_s = CompensatorLead(pt.a, pt.b);
     pt.residual_delay_s = lead_nominal - pt.lead_s + extra;
     pt.residual_delay_crossing_s = ResidualDelayAt(pt.a, pt.b, nominal, scan.crossing_rad_s, extra);
-    hybrid::RotorRtdsTest test(c.MakeParts(pt.a, pt.b, extra, c.scan_duration_s));
-    pt.rms_error_m = RunAndRmsError(test, flag);
+    hybrid::HybridTest test(c.MakeParts(pt.a, pt.b, extra, c.scan_duration_s).parts);
+    pt.rms_error_m = RunAndRmsError(test, c.gamma, flag);
     pt.stop_reason = std::string(test.stop().reason);
     pt.stop_time_s = test.stop().time_s;
     scan.points.push_back(pt);
@@ -651,12 +680,15 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
 
   // (c) The RTDS test.
   auto t_start = std::chrono::steady_clock::now();
-  hybrid::RotorRtdsTest test(c.MakeParts(a, b, c.comp_extra_delay_s));
+  RotorRtdsSetup::Built built = c.MakeParts(a, b, c.comp_extra_delay_s);
+  const hybrid::RotorSubstructure& rotor = *built.rotor;
+  hybrid::GammaBlend& blend = *built.blend;
+  hybrid::HybridTest test(std::move(built.parts));
   test.WatchStopFlag(o.stop_flag);
   // The live view's controls: the operator stop and `gamma` (null/NaN: follow the γ-ramp).
   runtime::ParameterRegistry params;
   if (o.live)
-    test.SetGammaOverride(params.Add("gamma", "1",
+    blend.SetOverride(params.Add("gamma", "1",
                                      "γ of the blend F_fb = (1 − γ) F_num + γ F_meas; null follows the scenario's γ-ramp",
                                      std::nan(""), 0.0, 1.0, /*allow_nan=*/true));
   // Virtual or realtime (the identification sweep and the prediction above run virtually).
@@ -678,7 +710,7 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
                {"specimen_cosimulated_by_rig", test.parts().specimen_in_actuator},
                {"load_cell", {{"inertia_compensation", c.load_cell.compensate}, {"yoke_mass_kg", c.load_cell.yoke_mass},
                               {"k_lc_kg", c.load_cell_k_lc}, {"k_lc_auto_tuned", c.load_cell_autotune}}},
-               {"reference_length_mm", test.reference_length() / kMm}};
+               {"reference_length_mm", rotor.reference_length() / kMm}};
   j["stop"] = {{"reason", std::string(stop.reason)}, {"time_s", stop.time_s}};
   j["failsafe"] = FailsafeSummary(test.parts().failsafe, test.failsafe_watch());
   if (std::string_view(stop.reason).starts_with("failsafe:"))
@@ -697,7 +729,7 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
                    {"within_limit", es.max_utilization <= c.envelope.limit}};
   {
     // The same over the tracking window (γ = 1 when reached: the seed's Fig. 9 data).
-    auto u = Tail(rec, "utilization", TrackingStart(test));
+    auto u = Tail(rec, "utilization", TrackingStart(test, c.gamma));
     double mx = 0;
     std::size_t n5 = 0, n75 = 0, nl = 0;
     for (double e : u) {
@@ -707,7 +739,7 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
       nl += e > c.envelope.limit;
     }
     const double n = u.empty() ? 1.0 : static_cast<double>(u.size());
-    j["envelope"]["window"] = {{"start_s", static_cast<double>(TrackingStart(test)) * dt},
+    j["envelope"]["window"] = {{"start_s", static_cast<double>(TrackingStart(test, c.gamma)) * dt},
                                {"max_utilization", mx},
                                {"fraction_above_0p5", n5 / n},
                                {"fraction_above_0p75", n75 / n},
@@ -715,7 +747,7 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
                                {"within_limit", mx <= c.envelope.limit}};
   }
   // Tracking over the γ = 1 part (or the whole run when γ = 1 was never reached).
-  const std::size_t i0 = TrackingStart(test);
+  const std::size_t i0 = TrackingStart(test, c.gamma);
   auto z = Tail(rec, "z", i0), x = Tail(rec, "x", i0);
   nlohmann::json tr = {{"window_start_s", static_cast<double>(i0) * dt},
                        {"window_end_s", stop.time_s},

@@ -12,7 +12,7 @@
 //   (b′) the crossing dwell (MeasureCrossing below): the residual delay of compensator → rig with
 //       its specimen → LVDT measured at the predicted crossing frequency, before the test, in
 //       every mode; a warning when it reaches the predicted critical delay;
-//   (c) the RTDS test (hybrid/rotor_rtds_test.h) with the feed-forward inverse (s + a)/b
+//   (c) the RTDS test (hybrid/hybrid_test.h with the blade as its substructure, hybrid/rotor_substructure.h, and the γ blend, hybrid/gamma_blend.h) with the feed-forward inverse (s + a)/b
 //       (Step 3: a = p, b = g for the nominal inverse) and the γ-compensator (Step 4).
 // The Eq. (20) experiment ([scan] enabled = true): the compensator is "reduced" by increasing
 // numerator and denominator keeping their ratio (seed 000 Sec. 4), (s + a)/(a g/p) for a from
@@ -39,7 +39,11 @@
 #include <vector>
 
 #include "rths/actuators/rig_actuator.h"
-#include "rths/hybrid/rotor_rtds_test.h"
+#include "rths/actuators/inertia_compensation.h"
+#include "rths/actuators/performance_envelope.h"
+#include "rths/hybrid/gamma_blend.h"
+#include "rths/hybrid/hybrid_test.h"
+#include "rths/hybrid/rotor_substructure.h"
 #include "rths/scenario/blade_config.h"
 #include "rths/scenario/run.h"
 
@@ -98,9 +102,14 @@ struct RotorRtdsSetup {
   std::vector<double> scan_extra_delays;  // s, applied with the last a
   std::optional<double> scan_duration_s;
 
-  // A fresh test: compensator (s + a)/b (none when a <= 0), extra pure delay of the command.
-  hybrid::RotorRtdsParts MakeParts(double a, double b, double extra_delay_s = 0.0,
-                                   std::optional<double> duration_s = {}) const;
+  // A fresh test: compensator (s + a)/b (none when a <= 0), extra pure delay of the command. The
+  // loop's parts, with observers into them (valid while the parts live, also in a HybridTest).
+  struct Built {
+    hybrid::TestParts parts;
+    hybrid::RotorSubstructure* rotor = nullptr;
+    hybrid::GammaBlend* blend = nullptr;
+  };
+  Built MakeParts(double a, double b, double extra_delay_s = 0.0, std::optional<double> duration_s = {}) const;
 };
 
 RotorRtdsSetup ReadRotorRtds(const Scenario& s);

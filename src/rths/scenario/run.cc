@@ -92,7 +92,9 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
 RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
   namespace fs = std::filesystem;
   const TestInfo info = built.info;
-  const int floors = built.parts.structure->n();
+  const hybrid::BuildingSubstructure* building = built.building;
+  control::Controller* controller = built.controller;
+  const int floors = building->structure().n();
   const bool has_damper = built.parts.damper != nullptr;
   const bool has_ts = built.parts.actuator != nullptr;
   const auto steps = built.parts.steps;
@@ -111,7 +113,7 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
   // initial value and bound, so the controller reads it once per Update).
   runtime::ParameterRegistry params;
   if (o.live) {
-    if (control::Controller* c = test.parts().controller.get()) {
+    if (control::Controller* c = controller) {
       test.SetCurrentScale(params.Add("current_scale", "1",
                                       "multiplier on the controller's current command (1: as designed; 0: passive-off)",
                                       1.0, 0.0, 2.0));
@@ -179,7 +181,7 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
     // 51 samples, J1_refined 50 ms); that is reported, never turned into a bad-input error.
     try {
       // J4..J9 need the seed-002 layout: three floors, the interface displacement −Gᵀx = x1.
-      const structures::LinearMdof& st = *test.parts().structure;
+      const structures::LinearMdof& st = building->structure();
       bool floor1_interface = floors == 3;
       for (int i = 0; floor1_interface && i < floors; ++i)
         floor1_interface = st.InterfaceDisplacement(Eigen::VectorXd::Unit(floors, i)) == (i == 0 ? 1.0 : 0.0);

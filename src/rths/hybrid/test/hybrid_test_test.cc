@@ -1,5 +1,8 @@
 #include "rths/hybrid/hybrid_test.h"
 
+#include "rths/hybrid/building_substructure.h"
+#include "rths/hybrid/semi_active_chain.h"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -43,13 +46,22 @@ std::vector<double> SmoothGround(double rate, Tick steps) {
 
 TestParts BaseParts(const std::string& integrator, double rate, Tick steps) {
   TestParts p;
-  p.structure = std::make_unique<structures::LinearMdof>(structures::BenchmarkBuilding3Dof());
-  p.integrator = integrators::MakeStructuralIntegrator(integrator, p.structure->M(), p.structure->C(),
-                                                       p.structure->K(), 1.0 / rate, {});
+  auto structure = std::make_unique<structures::LinearMdof>(structures::BenchmarkBuilding3Dof());
+  auto integ = integrators::MakeStructuralIntegrator(integrator, structure->M(), structure->C(), structure->K(),
+                                                     1.0 / rate, {});
+  p.substructure = std::make_unique<BuildingSubstructure>(std::move(structure), std::move(integ), SmoothGround(rate, steps));
   p.time = TimeBase(rate);
   p.steps = steps;
-  p.ground_accel = SmoothGround(rate, steps);
   return p;
+}
+
+const BuildingSubstructure& Building(const TestParts& p) {
+  return static_cast<const BuildingSubstructure&>(*p.substructure);
+}
+
+// The semi-active chain of a controller on the 3-storey building's sensors.
+std::unique_ptr<SemiActive> Chain(std::unique_ptr<control::Controller> c) {
+  return std::make_unique<ControllerChain>(std::move(c), 4);
 }
 
 // The hybrid loop with direct coupling and a linear viscous damper F = c·v must reproduce the
@@ -73,10 +85,10 @@ TEST_P(DirectCoupling, ViscousDamperMatchesTheEquivalentLinearSystem) {
   const auto [integrator, tolerance] = GetParam();
   TestParts p = BaseParts(integrator, rate, steps);
   p.damper = std::make_unique<dampers::LinearViscous>(dampers::LinearViscousParams{c, 0.0});
-  const Eigen::VectorXd G = p.structure->G();
-  const Eigen::MatrixXd M = p.structure->M(), K = p.structure->K();
-  const Eigen::MatrixXd Ceq = p.structure->C() + p.scaling.force * p.scaling.displacement * c * G * G.transpose();
-  std::vector<double> ag = p.ground_accel;
+  const Eigen::VectorXd G = Building(p).structure().G();
+  const Eigen::MatrixXd M = Building(p).structure().M(), K = Building(p).structure().K();
+  const Eigen::MatrixXd Ceq = Building(p).structure().C() + p.scaling.force * p.scaling.displacement * c * G * G.transpose();
+  std::vector<double> ag = Building(p).ground_accel();
   HybridTest test(std::move(p));
   auto stop = test.Run();
   ASSERT_EQ(stop.reason, "completed");
@@ -188,7 +200,7 @@ TEST(HybridTest, SafeRampHoldsTheActuatorAndRampsTheCurrentToZero) {
   TestParts p = BaseParts("cr", 1024, 8000);
   p.damper = std::make_unique<dampers::LinearViscous>(dampers::LinearViscousParams{1e5, 0});
   p.actuator = std::make_unique<actuators::FirstOrderDelayActuator>(actuators::FirstOrderDelayActuator::Params{0.01, 0.0}, 1.0 / 1024);
-  p.controller = std::make_unique<control::PassiveController>("passive", 2.0);
+  p.semi_active = Chain(std::make_unique<control::PassiveController>("passive", 2.0));
   p.failsafe.stroke_m = 1e-3;
   p.safe_ramp_s = 0.25;
   HybridTest test(std::move(p));
@@ -252,7 +264,7 @@ TEST(HybridTest, SafeRampPastTheEndOfTheTestRecordsTheGroundAtRest) {
   TestParts p = BaseParts("cr", 1024, steps);
   p.damper = std::make_unique<dampers::LinearViscous>(dampers::LinearViscousParams{1e5, 0});
   p.safe_ramp_s = 0.125;  // 128 ticks
-  const std::vector<double> ag = p.ground_accel;
+  const std::vector<double> ag = Building(p).ground_accel();
   HybridTest test(std::move(p));
   for (int k = 0; k < 150; ++k) ASSERT_TRUE(test.Step());
   test.RequestTrip("failsafe:overrun");
@@ -285,7 +297,7 @@ TEST(HybridTest, RequestStopEndsTheRunWithTheGivenReason) {
 TEST(HybridTest, CurrentScaleMultipliesTheCommandAndThePhaseIsPublished) {
   TestParts p = BaseParts("cr", 1024, 2000);
   p.damper = std::make_unique<dampers::LinearViscous>(dampers::LinearViscousParams{1e5, 0});
-  p.controller = std::make_unique<control::PassiveController>("passive", 2.0);
+  p.semi_active = Chain(std::make_unique<control::PassiveController>("passive", 2.0));
   p.safe_ramp_s = 0.125;
   std::atomic<double> scale{1.0};
   HybridTest test(std::move(p));
@@ -318,9 +330,10 @@ TEST(HybridTest, LiveMaxCurrentZeroTurnsTheClippedOptimalCommandOffFromTheNextSt
   p.damper = std::make_unique<dampers::LinearViscous>(dampers::LinearViscousParams{2e6, 0});
   control::ControllerDesignInputs in;
   in.dt = 1.0 / rate;
-  p.controller = control::MakeController("clipped_optimal_bang_bang", in);
+  auto controller = control::MakeController("clipped_optimal_bang_bang", in);
   std::atomic<double> max_current{2.5};
-  p.controller->BindGain("max_current", &max_current);
+  controller->BindGain("max_current", &max_current);
+  p.semi_active = Chain(std::move(controller));
   HybridTest test(std::move(p));
   for (int k = 0; k < 1500; ++k) ASSERT_TRUE(test.Step());
   max_current.store(0.0, std::memory_order_relaxed);

@@ -1,7 +1,12 @@
-// Tests of the seed 003 rail-vehicle HIL loop (hybrid/rail_hil_test.h).
-#include "rths/hybrid/rail_hil_test.h"
-
+// Tests of the seed 003 rail-vehicle HIL test: the one loop (hybrid/hybrid_test.h) with the
+// vehicle as its substructure (hybrid/rail_substructure.h) and the skyhook chain
+// (hybrid/semi_active_chain.h).
 #include <gtest/gtest.h>
+
+#include "rths/hybrid/hybrid_test.h"
+#include "rths/hybrid/rail_substructure.h"
+#include "rths/hybrid/rail_tracking.h"
+#include "rths/hybrid/semi_active_chain.h"
 
 #include <algorithm>
 #include <cmath>
@@ -51,6 +56,45 @@ std::vector<double> Sweep(double dt, std::size_t n, double f0, double f1, double
     y[i] = amp * std::sin(2 * std::numbers::pi * (f0 * t + 0.5 * (f1 - f0) * t * t / T));
   }
   return y;
+}
+
+// Seed 003's HIL test in the words of its parts: assembled into the one loop by Make().
+struct RailHilParts {
+  std::unique_ptr<structures::RailVehicleLateral> vehicle;
+  std::vector<double> track;
+  std::unique_ptr<actuators::Actuator> servo;
+  std::unique_ptr<dampers::Damper> specimen;
+  std::unique_ptr<actuators::LoadCell> load_cell;
+  std::unique_ptr<control::Skyhook> skyhook;
+  std::unique_ptr<inverse::InverseModel> inverse;
+  std::unique_ptr<control::CurrentLoop> current_loop;
+  InterfaceScaling scaling{1.0, 6.0};
+  Tick steps = 0;
+};
+
+std::unique_ptr<HybridTest> Make(RailHilParts r) {
+  TestParts p;
+  p.substructure = std::make_unique<RailSubstructure>(std::move(r.vehicle), std::move(r.track));
+  p.actuator = std::move(r.servo);
+  p.damper = std::move(r.specimen);
+  if (r.load_cell) p.load_cell = std::make_unique<ForceSensorOf<actuators::LoadCell>>(std::move(*r.load_cell));
+  SkyhookChainParts ch;
+  ch.skyhook = std::move(r.skyhook);
+  ch.inverse = std::move(r.inverse);
+  ch.current_loop = std::move(r.current_loop);
+  ch.scaling = r.scaling;
+  p.semi_active = std::make_unique<SkyhookChain>(std::move(ch));
+  p.scaling = r.scaling;
+  p.time = TimeBase(1000.0);
+  p.steps = r.steps;
+  p.safe_ramp_s = 0.0;
+  p.channels.target = {"d_target", ""};
+  p.channels.measured = {"d", ""};
+  p.channels.velocity = {"d_dot", ""};
+  p.channels.force_true = {"f_specimen", ""};
+  p.channels.force_measured = {"f_measured", ""};
+  p.channels.coil_current = {};
+  return std::make_unique<HybridTest>(std::move(p));
 }
 
 RailHilParts Parts(Tick steps, std::unique_ptr<dampers::Damper> specimen,
@@ -104,7 +148,8 @@ TEST(RailHil, TrackingIndexIsEq21) {
 TEST(RailHil, ExactInverseTracksTheDesiredForce) {
   const double g = 1000.0;  // N/A
   const Tick steps = 6000;
-  RailHilTest test(Parts(steps, std::make_unique<CurrentIsForce>(g), std::make_unique<ExactInverse>(g), true, true));
+  auto test_test = Make(Parts(steps, std::make_unique<CurrentIsForce>(g), std::make_unique<ExactInverse>(g), true, true));
+  HybridTest& test = *test_test;
   auto stop = test.Run();
   ASSERT_EQ(stop.reason, "completed");
   const auto& rec = test.recording();
@@ -116,7 +161,8 @@ TEST(RailHil, ExactInverseTracksTheDesiredForce) {
   EXPECT_GT(r.kappa, 0.98);
   EXPECT_LT(r.kappa, 1.0);
   // Open loop (no force): the carbody velocity RMS must be larger.
-  RailHilTest open(Parts(steps, std::make_unique<CurrentIsForce>(0.0), std::make_unique<ExactInverse>(g), false, false));
+  auto open_test = Make(Parts(steps, std::make_unique<CurrentIsForce>(0.0), std::make_unique<ExactInverse>(g), false, false));
+  HybridTest& open = *open_test;
   open.Run();
   auto rms = [](std::span<const double> x) {
     double s = 0;
@@ -148,13 +194,13 @@ TEST(RailHil, TheForceScaleIsAppliedOnceEachWay) {
     auto p = Parts(steps, std::make_unique<CurrentIsForce>(g), std::make_unique<ExactInverse>(g), false, false);
     p.load_cell.reset();
     p.scaling.force = s;
-    auto t = std::make_unique<RailHilTest>(std::move(p));
+    auto t = Make(std::move(p));
     EXPECT_EQ(t->Run().reason, "completed");
     return t;
   };
   auto six = run(6.0), one = run(1.0);
   const auto& rec = six->recording();
-  auto ch = [](const RailHilTest& t, const char* n) { return t.recording().data(t.recording().Find(n)); };
+  auto ch = [](const HybridTest& t, const char* n) { return t.recording().data(t.recording().Find(n)); };
   auto f_veh = ch(*six, "f_vehicle"), f_meas = ch(*six, "f_measured"), f_des = ch(*six, "f_desired");
   auto f_des_veh = ch(*six, "f_desired_vehicle"), v_hat = ch(*six, "v_c_hat");
   double scale = 0;
@@ -178,7 +224,8 @@ TEST(RailHil, TheForceScaleIsAppliedOnceEachWay) {
 
 TEST(RailHil, StepAllocatesNothing) {
   auto bmm = std::make_unique<dampers::BmmDamper>(dampers::Seed003BmmParams());
-  RailHilTest test(Parts(1000, std::move(bmm), std::make_unique<ExactInverse>(200.0), true, true));
+  auto test_test = Make(Parts(1000, std::move(bmm), std::make_unique<ExactInverse>(200.0), true, true));
+  HybridTest& test = *test_test;
   for (int k = 0; k < 10; ++k) test.Step();
   rths::testing::AllocationCounter counter;
   for (int k = 0; k < 500; ++k) ASSERT_TRUE(test.Step());
@@ -186,11 +233,11 @@ TEST(RailHil, StepAllocatesNothing) {
 }
 
 TEST(RailHil, MissingPartsAreRejected) {
-  auto p = Parts(10, nullptr, std::make_unique<ExactInverse>(1.0), false, false);
-  EXPECT_THROW(RailHilTest{std::move(p)}, std::invalid_argument);
+  auto p = Parts(10, std::make_unique<CurrentIsForce>(1.0), nullptr, false, false);
+  EXPECT_THROW(Make(std::move(p)), std::invalid_argument);  // the chain needs its inverse model
   auto q = Parts(10, std::make_unique<CurrentIsForce>(1.0), std::make_unique<ExactInverse>(1.0), false, false);
   q.track.resize(5);
-  EXPECT_THROW(RailHilTest{std::move(q)}, std::invalid_argument);
+  EXPECT_THROW(Make(std::move(q)), std::invalid_argument);  // a track shorter than the test
 }
 
 }  // namespace

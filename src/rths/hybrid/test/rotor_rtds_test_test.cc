@@ -1,12 +1,15 @@
-#include "rths/hybrid/rotor_rtds_test.h"
-
 #include <gtest/gtest.h>
+
+#include "rths/hybrid/gamma_blend.h"
+#include "rths/hybrid/hybrid_test.h"
+#include "rths/hybrid/rotor_substructure.h"
 
 #include <atomic>
 #include <cmath>
 #include <cstdio>
 
 #include "rths/actuators/first_order_delay_actuator.h"
+#include "rths/actuators/inertia_compensation.h"
 #include "rths/compensation/first_order_inverse.h"
 #include "rths/core/testing/limit_malloc.h"
 #include "rths/dampers/hydraulic_damper.h"
@@ -17,6 +20,58 @@ namespace rths::hybrid {
 namespace {
 
 using structures::kBladeModes;
+
+// Seed 000's RTDS test in the words of its parts: assembled into the one loop by Make().
+struct RotorRtdsParts {
+  std::unique_ptr<structures::RotorBlade> blade;
+  std::unique_ptr<dampers::Damper> specimen, numerical_damper;
+  std::unique_ptr<actuators::Actuator> actuator;
+  std::unique_ptr<compensation::Compensator> compensator;
+  std::unique_ptr<actuators::DisplacementSensor> lvdt;
+  std::unique_ptr<actuators::InertiaCompensatedLoadCell> load_cell;
+  GammaRamp gamma;
+  TimeBase time{1000.0};
+  Tick steps = 0;
+  FailsafeConfig failsafe;
+};
+
+struct RotorRtds {
+  std::unique_ptr<HybridTest> test;
+  RotorSubstructure* rotor = nullptr;
+  GammaBlend* blend = nullptr;
+};
+
+RotorRtds Make(RotorRtdsParts r) {
+  RotorRtds out;
+  TestParts p;
+  auto rotor = std::make_unique<RotorSubstructure>(std::move(r.blade), structures::DamperForcing::kExact, r.time);
+  out.rotor = rotor.get();
+  p.substructure = std::move(rotor);
+  p.damper = std::move(r.specimen);
+  auto blend = std::make_unique<GammaBlend>(std::move(r.numerical_damper), 1, r.gamma, r.time.dt());
+  out.blend = blend.get();
+  p.blend = std::move(blend);
+  p.actuator = std::move(r.actuator);
+  p.compensator = std::move(r.compensator);
+  p.lvdt = std::move(r.lvdt);
+  if (r.load_cell)
+    p.load_cell = std::make_unique<ForceSensorOf<actuators::InertiaCompensatedLoadCell>>(std::move(*r.load_cell));
+  p.envelope = actuators::PerformanceEnvelope{};
+  p.time = r.time;
+  p.steps = r.steps;
+  p.failsafe = r.failsafe;
+  p.scaling = {1.0, 1.0};
+  p.safe_ramp_s = 0.0;
+  p.channels.target = {"z", ""};
+  p.channels.target_velocity = {"z_dot", ""};
+  p.channels.measured = {"x", ""};
+  p.channels.measured_true = {"x_true", ""};
+  p.channels.force_measured = {"F_meas", ""};
+  p.channels.force_true = {"F_specimen", ""};
+  p.channels.force_fed_back = {"F_fb", ""};
+  out.test = std::make_unique<HybridTest>(std::move(p));
+  return out;
+}
 
 std::unique_ptr<dampers::Damper> Hydraulic() {
   return std::make_unique<dampers::HydraulicDamper>(
@@ -59,7 +114,7 @@ RotorRtdsParts Parts(double duration, double a, double b, double delay = 0.0) {
   return p;
 }
 
-std::span<const double> Ch(const RotorRtdsTest& t, const char* name) {
+std::span<const double> Ch(const HybridTest& t, const char* name) {
   const int c = t.recording().Find(name);
   EXPECT_GE(c, 0) << name;
   return t.recording().data(c);
@@ -71,7 +126,8 @@ std::span<const double> Ch(const RotorRtdsTest& t, const char* name) {
 // velocity alone, and a delay of −dt/2. Measured: rms 0.108 mm (prediction within 3 %), delay
 // −0.49 ms; without compensation the error is 11× larger.
 TEST(RotorRtds, NominalCompensatorStaysStableThroughGammaOneAndTracks) {
-  RotorRtdsTest test(Parts(6.0, 169.3, 169.3));
+  RotorRtds test_parts = Make(Parts(6.0, 169.3, 169.3));
+  HybridTest& test = *test_parts.test;
   test.Run();
   EXPECT_EQ(test.stop().reason, "completed");
   EXPECT_NEAR(test.stop().time_s, 6.0, 1e-12);
@@ -91,7 +147,8 @@ TEST(RotorRtds, NominalCompensatorStaysStableThroughGammaOneAndTracks) {
   // Uncompensated (command = z): the full first-order lag, ~5.9 ms at 3.5 Hz.
   RotorRtdsParts p = Parts(6.0, 169.3, 169.3);
   p.compensator.reset();
-  RotorRtdsTest raw(std::move(p));
+  RotorRtds raw_parts = Make(std::move(p));
+  HybridTest& raw = *raw_parts.test;
   raw.Run();
   auto z2 = Ch(raw, "z"), x2 = Ch(raw, "x");
   double se2 = 0;
@@ -113,7 +170,8 @@ TEST(RotorRtds, StronglyReducedCompensationTripsTheFailsafeAndRecordsWhenAndWhy)
     p.gamma = {gamma_start, 2.0};
     return p;
   };
-  RotorRtdsTest test(make(1.0));
+  RotorRtds test_parts = Make(make(1.0));
+  HybridTest& test = *test_parts.test;
   test.Run();
   const std::string reason(test.stop().reason);
   std::printf("reduced: %s at %.3f s\n", reason.c_str(), test.stop().time_s);
@@ -123,13 +181,15 @@ TEST(RotorRtds, StronglyReducedCompensationTripsTheFailsafeAndRecordsWhenAndWhy)
   // The recording ends at the trip.
   EXPECT_DOUBLE_EQ(Ch(test, "t").back(), test.stop().time_s);
   EXPECT_EQ(test.stop().tick, static_cast<Tick>(test.recording().size()) - 1);
-  RotorRtdsTest open(make(1e9));
+  RotorRtds open_parts = Make(make(1e9));
+  HybridTest& open = *open_parts.test;
   open.Run();
   EXPECT_EQ(open.stop().reason, "completed");
 }
 
 TEST(RotorRtds, StepAllocatesNothing) {
-  RotorRtdsTest test(Parts(1.0, 169.3, 169.3));
+  RotorRtds test_parts = Make(Parts(1.0, 169.3, 169.3));
+  HybridTest& test = *test_parts.test;
   for (int k = 0; k < 10; ++k) test.Step();
   rths::testing::AllocationCounter counter;
   for (int k = 0; k < 500; ++k) ASSERT_TRUE(test.Step());
@@ -151,7 +211,8 @@ TEST(RotorRtds, DirectCouplingAtGammaOneEqualsACoupledSimulation) {
   p.time = TimeBase(1.0 / dt);
   p.steps = steps;
   p.gamma = {0.0, 0.0};
-  RotorRtdsTest test(std::move(p));
+  RotorRtds test_parts = Make(std::move(p));
+  HybridTest& test = *test_parts.test;
   test.Run();
   ASSERT_EQ(test.stop().reason, "completed");
 
@@ -226,9 +287,10 @@ TEST(RotorRtds, DirectCouplingConvergesAtFirstOrderToTheContinuousCoupling) {
     p.time = TimeBase(1.0 / dt);
     p.steps = p.time.StepsIn(T);
     p.gamma = {0.0, 0.0};
-    RotorRtdsTest test(std::move(p));
+    RotorRtds test_parts = Make(std::move(p));
+  HybridTest& test = *test_parts.test;
     test.Run();
-    err[i++] = (test.state() - ref).head<kBladeModes>().norm() / ref.head<kBladeModes>().norm();
+    err[i++] = (test_parts.rotor->state() - ref).head<kBladeModes>().norm() / ref.head<kBladeModes>().norm();
   }
   std::printf("relative modal error: %.3e %.3e %.3e (ratios %.2f %.2f)\n", err[0], err[1], err[2], err[0] / err[1],
               err[1] / err[2]);
@@ -242,7 +304,8 @@ TEST(RotorRtds, DirectCouplingConvergesAtFirstOrderToTheContinuousCoupling) {
 TEST(RotorRtds, GammaZeroGivesExactlyTheNumericalDamperResult) {
   RotorRtdsParts a = Parts(1.5, 245.0, 241.0);
   a.gamma = {1e9, 5.0};
-  RotorRtdsTest with_rig(std::move(a));
+  RotorRtds with_rig_parts = Make(std::move(a));
+  HybridTest& with_rig = *with_rig_parts.test;
   with_rig.Run();
   RotorRtdsParts b;
   b.blade = std::make_unique<structures::RotorBlade>(structures::RepresentativeBlade5b3p5Hz());
@@ -251,7 +314,8 @@ TEST(RotorRtds, GammaZeroGivesExactlyTheNumericalDamperResult) {
   b.time = TimeBase(1000.0);
   b.steps = b.time.StepsIn(1.5);
   b.gamma = {0.0, 0.0};
-  RotorRtdsTest numerical(std::move(b));
+  RotorRtds numerical_parts = Make(std::move(b));
+  HybridTest& numerical = *numerical_parts.test;
   numerical.Run();
   ASSERT_EQ(with_rig.recording().size(), numerical.recording().size());
   for (const char* ch : {"z", "z_dot", "phi1", "phi4", "phi8", "F_fb"}) {
@@ -283,8 +347,9 @@ TEST(RotorRtds, LiveGammaOverridesTheRampAndNaNFollowsIt) {
   a.gamma = {0.0, 0.0};  // the schedule says fully physical from the start
   const GammaRamp ramp = a.gamma;
   std::atomic<double> g{0.0};
-  RotorRtdsTest test(std::move(a));
-  test.SetGammaOverride(&g);
+  RotorRtds test_parts = Make(std::move(a));
+  HybridTest& test = *test_parts.test;
+  test_parts.blend->SetOverride(&g);
   for (int k = 0; k < 500; ++k) ASSERT_TRUE(test.Step());
   g.store(std::nan(""));
   while (test.Step()) {

@@ -34,7 +34,8 @@ TEST(BuildTest, UncontrolledHasNoDamperAndNoController) {
   auto s = LoadScenario(Benchmark(), {"excitation.source=synthetic", "duration_s=0.2", "control=uncontrolled", "setup=lehigh"});
   auto b = BuildTest(s);
   EXPECT_EQ(b.parts.damper, nullptr);
-  EXPECT_EQ(b.parts.controller, nullptr);
+  EXPECT_EQ(b.controller, nullptr);
+  EXPECT_EQ(b.parts.semi_active, nullptr);
   EXPECT_EQ(b.parts.actuator, nullptr);
 }
 

@@ -58,7 +58,7 @@ TEST(RailHilLive, RealtimeGivesExactlyTheVirtualResult) {
   ASSERT_EQ(b.summary["stop"]["reason"], "completed");
   EXPECT_EQ(b.summary["mode"], "realtime");
   ASSERT_TRUE(b.summary.contains("realtime"));
-  EXPECT_EQ(b.summary["realtime"]["steps"], 601);  // 600 loop steps and the tick that finds the end
+  EXPECT_EQ(b.summary["realtime"]["steps"], 600);  // 600 loop steps; the last one finds the end
   EXPECT_FALSE(a.summary.contains("realtime"));
   ASSERT_EQ(virt.size(), rt.size());
   ASSERT_FALSE(virt.empty());
@@ -107,12 +107,15 @@ TEST(RailHilLive, OperatorStopAndLiveSkyhookGain) {
   EXPECT_DOUBLE_EQ(c_sky0, r.summary["test"]["c_sky_N_s_per_m"].get<double>());
   int nonzero_before = 0;
   for (long k = 1; k < set_after; ++k) {
-    // damper-side rod force = −F_d / s, F_d = −c v̂ on the vehicle side (hybrid/rail_interface.h)
+    // damper-side rod force = −F_d / s, F_d = −c v̂ on the vehicle side (hybrid/loop_parts.h)
     EXPECT_DOUBLE_EQ(f_des[k], -(-c_sky0 * v_hat[k]) / r.summary["test"]["force_scale"].get<double>()) << k;
     nonzero_before += f_des[k] != 0.0;
   }
   EXPECT_GT(nonzero_before, 100);
-  for (std::size_t k = set_after + 1; k < f_des.size(); ++k) ASSERT_EQ(f_des[k], 0.0) << k;
+  // The chain computes the command for the next step at the end of each step, so a gain set
+  // between steps s and s + 1 acts over step s + 1 -> s + 2: the sample s + 2, which shows the
+  // command that acted over the step ending there, is the first with c_sky = 0.
+  for (std::size_t k = set_after + 2; k < f_des.size(); ++k) ASSERT_EQ(f_des[k], 0.0) << k;
   const auto& lp = r.summary["live_parameters"]["c_sky"];
   EXPECT_EQ(lp["initial"], c_sky0);
   EXPECT_EQ(lp["final"], 0.0);

@@ -143,7 +143,7 @@ TEST(RotorCrossingCheck, DwellMatchesTheTransferSystemInsideATrippedLoop) {
        "numerical_damper.c_N_s_per_m=289000", "identification.duration_s=20", "duration_s=14"});
   auto setup = ReadRotorRtds(s);
   const auto id = IdentifyRig(setup);
-  hybrid::RotorRtdsTest test(setup.MakeParts(id.model.pole, id.model.gain));
+  hybrid::HybridTest test(setup.MakeParts(id.model.pole, id.model.gain).parts);
   test.Run();
   const auto& rec = test.recording();
   const std::string why(test.stop().reason);
