@@ -53,6 +53,15 @@ hybrid::LabStatus RemoteLab::Exchange(Tick k, const hybrid::LabCommand& cmd, hyb
   return hybrid::LabStatus::kLost;
 }
 
+RemoteLab* ConnectLab(hybrid::HybridTest& test, const RunOptions& o, double rate_hz) {
+  if (o.mode != "lab") return nullptr;
+  if (o.lab.empty()) throw ConfigError("--mode lab needs the rig's address: --lab HOST:PORT (the `rths lab --listen` of the same scenario)");
+  auto lab = std::make_unique<RemoteLab>(o.lab, rate_hz, o.link, o.allow_remote);
+  RemoteLab* remote = lab.get();
+  test.SetLab(std::move(lab));
+  return remote;
+}
+
 nlohmann::json LabJson(const lablink::LinkStats& s, const std::string& endpoint) {
   return {{"endpoint", endpoint},
           {"datagrams_sent", s.sent},

@@ -26,6 +26,7 @@
 #include <utility>
 
 #include "rths/core/recording.h"
+#include "rths/hybrid/hybrid_test.h"
 #include "rths/hybrid/lab_side.h"
 #include "rths/lablink/udp_link.h"
 #include "rths/runtime/parameters.h"
@@ -58,6 +59,11 @@ class RemoteLab final : public hybrid::LabSide {
  private:
   lablink::LabClient client_;
 };
+
+// In `--mode lab` (o.mode): puts the lab-link client to the rig at o.lab in place of the test's
+// emulated lab and returns it (owned by the test); otherwise null. Throws ConfigError without
+// --lab. Every kind's test is a hybrid::HybridTest, so every kind runs in lab mode this way.
+RemoteLab* ConnectLab(hybrid::HybridTest& test, const RunOptions& o, double rate_hz);
 
 // summary.json "lab" block of a lab-mode run.
 nlohmann::json LabJson(const lablink::LinkStats& s, const std::string& endpoint);

@@ -347,10 +347,12 @@ RunResult RunRailHil(const Scenario& s, const RunOptions& o) {
                                        c.skyhook.c_sky, 0.0, std::max(10.0 * c.skyhook.c_sky, 1e5)));
   hybrid::HybridTest test(std::move(built.parts));
   test.WatchStopFlag(o.stop_flag);
+  RemoteLab* remote = ConnectLab(test, o, c.rate_hz);  // --mode lab: the servo and specimen in `rths lab`
   // Virtual (as fast as possible) or realtime (paced by the clock, journal, live view).
   StepLoop loop(o, s, c.rate_hz, test.recording(), o.live ? LiveHooksFor(test, &params) : LiveHooks{});
   loop.Run([&] { return test.Step(); }, [&](const char* why) { test.RequestStop(why); },
                                            test.capacity(), steps);
+  if (remote) remote->Close();
   const hybrid::StopInfo stop = test.stop();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const Recording& rec = test.recording();
@@ -396,6 +398,7 @@ RunResult RunRailHil(const Scenario& s, const RunOptions& o) {
                 {"current_command_A", PeakAbs(ch("i_cmd"))}, {"current_A", PeakAbs(ch("i_coil"))},
                 {"stroke_mm", PeakAbs(ch("d")) * 1e3}, {"carbody_disp_mm", PeakAbs(ch("y_c")) * 1e3}};
   j["timing"] = {{"wall_s", wall}, {"steps_per_s", wall > 0 ? static_cast<double>(rec.size()) / wall : 0.0}};
+  if (remote) j["lab"] = LabJson(remote->client().stats(), o.lab);
   res.exit_code = stop.reason == "completed" ? 0 : 3;
 
   runtime::SignalFileInfo sfi{s.name, c.rate_hz,

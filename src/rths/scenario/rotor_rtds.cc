@@ -685,6 +685,9 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
   hybrid::GammaBlend& blend = *built.blend;
   hybrid::HybridTest test(std::move(built.parts));
   test.WatchStopFlag(o.stop_flag);
+  // --mode lab: the rig with its co-simulated specimen, the LVDT and the load cell in `rths lab`
+  // (the identification sweep and the crossing dwell above ran on the emulated rig in process).
+  RemoteLab* remote = ConnectLab(test, o, c.rate_hz);
   // The live view's controls: the operator stop and `gamma` (null/NaN: follow the γ-ramp).
   runtime::ParameterRegistry params;
   if (o.live)
@@ -695,6 +698,7 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
   StepLoop loop(o, s, c.rate_hz, test.recording(), o.live ? LiveHooksFor(test, &params) : LiveHooks{});
   loop.Run([&] { return test.Step(); }, [&](const char* why) { test.RequestStop(why); },
                                      test.capacity(), static_cast<std::uint64_t>(test.parts().steps));
+  if (remote) remote->Close();
   const hybrid::StopInfo stop = test.stop();
   t_test = since(t_start);
   const auto& rec = test.recording();
@@ -796,6 +800,7 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
   j["timing"] = {{"wall_s", wall}, {"identification_s", t_id}, {"prediction_s", t_pred}, {"test_s", t_test},
                  {"scan_s", t_scan}};
   j["recording"] = {{"samples", rec.size()}, {"overflows", rec.overflows()}};
+  if (remote) j["lab"] = LabJson(remote->client().stats(), o.lab);
   res.exit_code = stop.reason == "completed" ? 0 : 3;
 
   runtime::SignalFileInfo sfi{s.name, c.rate_hz, {{"kind", "rotor_rtds"}, {"mode", o.mode}, {"stop_reason", std::string(stop.reason)}, {"scenario_file", s.path}}};

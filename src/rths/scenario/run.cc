@@ -100,13 +100,7 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
   const auto steps = built.parts.steps;
   hybrid::HybridTest test(std::move(built.parts));
   test.WatchStopFlag(o.stop_flag);
-  RemoteLab* remote = nullptr;
-  if (o.mode == "lab") {
-    if (o.lab.empty()) throw ConfigError("--mode lab needs the rig's address: --lab HOST:PORT (the `rths lab --listen` of the same scenario)");
-    auto lab = std::make_unique<RemoteLab>(o.lab, info.rate_hz, o.link, o.allow_remote);
-    remote = lab.get();
-    test.SetLab(std::move(lab));
-  }
+  RemoteLab* remote = ConnectLab(test, o, info.rate_hz);
 
   // The live view's controls: the operator stop and, with a controller, `current_scale` and the
   // controller's live gains (control/controller.h: each declared with its design value as the
