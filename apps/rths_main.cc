@@ -38,9 +38,8 @@
 #if RTHS_HAVE_DASHBOARD
 #include "rths/dashboard/dashboard.h"
 #endif
-#include "rths/scenario/rail_hil.h"
-#include "rths/scenario/rotor_rtds.h"
 #include "rths/runtime/journal.h"
+#include "rths/scenario/kinds.h"
 #include "rths/scenario/modes.h"
 #include "rths/scenario/run.h"
 #include "rths/scenario/scenario.h"
@@ -78,9 +77,11 @@ int CmdRun(const std::string& path, const std::vector<std::string>& sets, std::s
 #if RTHS_HAVE_DASHBOARD
   std::unique_ptr<rths::dashboard::Dashboard> dashboard;
   if (!dash.endpoint.empty()) {
-    if (!rths::scenario::IsHybridKind(s) && !rths::scenario::IsRotorRtds(s) && !rths::scenario::IsRailHil(s))
-      throw rths::ConfigError::At(s.path, "kind", fmt::format("\"{}\"", s.root["kind"].value_or(std::string())),
-                                  "--dashboard shows hybrid-test scenarios and kinds rotor_rtds and rail_hil; this kind runs without a live view");
+    if (!rths::scenario::KindOf(s).live_view)
+      throw rths::ConfigError::At(
+          s.path, "kind", fmt::format("\"{}\"", s.root["kind"].value_or(std::string())),
+          fmt::format("--dashboard shows {}; this kind runs without a live view",
+                      rths::scenario::DescribeKinds([](const rths::scenario::Kind& k) { return k.live_view; })));
     rths::dashboard::DashboardOptions d;
     d.endpoint = dash.endpoint;
     d.allow_remote = o.allow_remote;

@@ -13,6 +13,7 @@
 #include "rths/analysis/dde_stability.h"
 #include "rths/analysis/phase_delay.h"
 #include "rths/core/error.h"
+#include "rths/scenario/kinds.h"
 #include "rths/scenario/rotor_stability.h"
 #include "rths/scenario/scenario.h"
 #include "rths/scenario/table_reader.h"
@@ -44,24 +45,20 @@ int CmdStability(const std::string& file, bool as_json, std::ostream& out) {
     throw ConfigError(
         fmt::format("{}:{}:{}: TOML syntax error: {}", file, b.line, b.column, e.description()));
   }
-  // A scenario (a blade and a damper) instead of explicit matrices.
+  // A scenario (a blade and a damper) instead of explicit matrices: its kind's model.
   if (!root_table.contains("dde") && (root_table.contains("blade") || root_table.contains("kind"))) {
-    const auto kind = root_table["kind"].value<std::string>();
-    if (kind && *kind != "rotor_rtds" && *kind != "rotor_steady_state")
-      throw ConfigError::At(file, "kind", fmt::format("\"{}\"", *kind),
-                            "has no delay-stability model: rths stability reads a [dde] table or a "
-                            "rotor-blade scenario", "rotor_rtds, rotor_steady_state");
     const scenario::Scenario sc = scenario::LoadScenario(file);
-    const scenario::RotorStabilityPrediction p = scenario::PredictRotorStability(sc);
-    if (as_json) {
-      json j = scenario::RotorStabilityJson(p);
-      j["file"] = file;
-      out << j.dump(2) << "\n";
-    } else {
-      out << fmt::format("{}: rotor blade ({} modes) with a delayed damper\n", file,
-                         structures::kBladeModes);
-      out << scenario::FormatRotorStability(p);
-    }
+    const scenario::StabilityModel model = scenario::StabilityModelOf(sc);
+    if (!model)
+      throw ConfigError::At(file, "kind", fmt::format("\"{}\"", sc.root["kind"].value_or(std::string())),
+                            "has no delay-stability model: rths stability reads a [dde] table or a "
+                            "rotor-blade scenario",
+                            scenario::KindNames([](const scenario::Kind& k) { return k.stability != nullptr; }));
+    const scenario::StabilityReport r = model(sc);
+    if (as_json)
+      out << r.json.dump(2) << "\n";
+    else
+      out << file << ": " << r.text;
     return 0;
   }
   scenario::TableReader root(&root_table, file, "");

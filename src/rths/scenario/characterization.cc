@@ -290,4 +290,44 @@ RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
   return res;
 }
 
+std::string FormatCharacterizationSummary(const nlohmann::json& j) {
+  std::string out;
+  const auto& mo = j["motion"];
+  if (mo.value("type", "") == "record") {  // a displacement record (matlab/mat_file.h)
+    out += fmt::format("{}: damper {} alone, displacement record {} ({}, {} samples, {:.3f} s, max |x| {:.3f} mm), {:.3f} A\n",
+                       j["scenario"].get<std::string>(), j["test"]["damper"].get<std::string>(),
+                       mo["record"].get<std::string>(), mo["variable"].get<std::string>(),
+                       mo["samples"].get<std::size_t>(), mo["record_duration_s"].get<double>(),
+                       mo["max_abs_displacement_m"].get<double>() * 1e3, mo["current_A"].get<double>());
+  } else if (mo.contains("type")) {  // top-level motion layout (seed 003)
+    const bool tri = mo["type"] == "triangular";
+    out += fmt::format("{}: damper {} alone, {} {}, {:.3f} mm, {:.3f} A, {} cycles\n",
+                       j["scenario"].get<std::string>(), j["test"]["damper"].get<std::string>(),
+                       tri ? fmt::format("{:.4f} m/s", mo["velocity_m_s"].get<double>())
+                           : fmt::format("{} Hz", mo["frequency_hz"].get<double>()),
+                       tri ? "triangular" : "sine", mo["amplitude_m"].get<double>() * 1e3,
+                       mo["current_A"].get<double>(), mo["cycles"].get<int>());
+  } else {
+    out += fmt::format("{}: damper {} alone, {} Hz sine, {:.1f} mm/s peak velocity ({:.3f} mm), {} cycles\n",
+                       j["scenario"].get<std::string>(), j["test"]["damper"].get<std::string>(),
+                       mo["frequency_hz"].get<double>(), mo["velocity_amplitude_mm_s"].get<double>(),
+                       mo["amplitude_mm"].get<double>(), mo["cycles"].get<int>());
+  }
+  out += fmt::format("stop: {} at {:.3f} s\n", j["stop"]["reason"].get<std::string>(), j["stop"]["time_s"].get<double>());
+  out += fmt::format("peak damper force [kN]    {:>8.2f}\n", j["peaks"]["damper_force_kN"].get<double>());
+  if (j.contains("damper") && j["damper"].contains("steady_force_N")) {
+    const auto& d = j["damper"];
+    out += fmt::format("steady force [N]          {:>8.1f}   (v > 0: {:.1f}, v < 0: {:.1f}){}\n",
+                       d["steady_force_N"].get<double>(), d["steady_force_up_N"].get<double>(),
+                       d["steady_force_down_N"].get<double>(),
+                       d.contains("temperature_C") ? fmt::format("  at {:.1f} °C", d["temperature_C"].get<double>()) : "");
+  }
+  if (j.contains("equivalent_damping_N_s_per_m"))
+    out += fmt::format("energy per cycle [J]      {:>8.1f}   equivalent damping [kN*s/m] {:.2f}\n",
+                       j["energy_per_cycle_J"].get<double>(), j["equivalent_damping_N_s_per_m"].get<double>() / 1e3);
+  else if (j.contains("energy_per_cycle_J"))
+    out += fmt::format("energy per cycle [J]      {:>8.1f}\n", j["energy_per_cycle_J"].get<double>());
+  return out;
+}
+
 }  // namespace rths::scenario

@@ -42,5 +42,7 @@ namespace rths::scenario {
 
 bool IsCharacterization(const Scenario& s);
 RunResult RunCharacterization(const Scenario& s, const RunOptions& o);
+// What `rths run` prints for such a run.
+std::string FormatCharacterizationSummary(const nlohmann::json& summary);
 
 }  // namespace rths::scenario

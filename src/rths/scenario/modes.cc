@@ -21,6 +21,7 @@
 #include "rths/runtime/executive.h"
 #include "rths/runtime/journal.h"
 #include "rths/scenario/build.h"
+#include "rths/scenario/kinds.h"
 #include "rths/scenario/run.h"
 
 namespace rths::scenario {
@@ -345,12 +346,36 @@ void RigPrivileges(const LabServeOptions& o) {
 
 }  // namespace
 
+LabRig HybridLabRig(const Scenario& s) {
+  BuiltTest b = BuildTest(s);
+  LabRig rig;
+  rig.rate_hz = b.info.rate_hz;
+  rig.layout = HybridLabLayout(b.info.rate_hz);
+  rig.handler = std::make_unique<EmulatedRigHandler>(std::move(b));
+  return rig;
+}
+
+namespace {
+
+void LogSession(const LabServeOptions& o, int n, double rate, const lablink::LinkStats& st) {
+  if (!o.log) return;
+  o.log(fmt::format("rths lab: session {} ended ({}): {} steps at {} Hz, {} commands received, {} never commanded, "
+                    "{} duplicated, {} reordered, {} corrupt; injected {} drops, {} duplicates, {} reorders, {} stalls",
+                    n + 1, lablink::SessionEndName(st.end), st.steps, rate, st.received, st.lost, st.duplicated,
+                    st.reordered, st.corrupt, st.injected_drops, st.injected_duplicates, st.injected_reorders,
+                    st.injected_stalls));
+}
+
+}  // namespace
+
 int ServeLab(const Scenario& s, const LabServeOptions& o, const std::atomic<bool>* stop) {
-  if (!IsHybridKind(s))
+  const Kind& kind = KindOf(s);
+  if (!kind.lab_rig)
     throw ConfigError::At(s.path, "kind", fmt::format("\"{}\"", s.root["kind"].value_or(std::string())),
-                          "`rths lab` serves the rig of a hybrid-test scenario (one without a kind)");
+                          fmt::format("`rths lab` serves the rig of {}; this kind has no lab side to serve",
+                                      DescribeKinds([](const Kind& k) { return k.lab_rig != nullptr; })));
   // Validate the scenario (and report its errors) before listening.
-  { BuiltTest probe = BuildTest(s); }
+  { LabRig probe = kind.lab_rig(s); }
   lablink::LabServer server(lablink::ParseEndpoint(o.listen), o.allow_remote);
   RigPrivileges(o);
   if (o.on_listening) o.on_listening(server.port());
@@ -358,20 +383,14 @@ int ServeLab(const Scenario& s, const LabServeOptions& o, const std::atomic<bool
     if (stop && stop->load()) break;
     double rate = 0;
     auto make = [&](const lablink::Layout& layout) -> std::unique_ptr<lablink::RigHandler> {
-      BuiltTest b = BuildTest(s);  // a fresh rig (at rest, sensors reseeded) per session
-      const lablink::Layout mine = HybridLabLayout(b.info.rate_hz);
-      std::string diff = lablink::DescribeLayoutDifference(mine, layout);
+      LabRig rig = kind.lab_rig(s);  // a fresh rig (at rest, sensors reseeded) per session
+      std::string diff = lablink::DescribeLayoutDifference(rig.layout, layout);
       if (!diff.empty()) throw std::runtime_error(fmt::format("{}: {}", s.path, diff));
-      rate = b.info.rate_hz;
-      return std::make_unique<EmulatedRigHandler>(std::move(b));
+      rate = rig.rate_hz;
+      return std::move(rig.handler);
     };
     lablink::LinkStats st = server.Serve(make, o.faults, o.idle_timeout_s, stop, o.busy_poll);
-    if (o.log)
-      o.log(fmt::format("rths lab: session {} ended ({}): {} steps at {} Hz, {} commands received, {} never commanded, "
-                        "{} duplicated, {} reordered, {} corrupt; injected {} drops, {} duplicates, {} reorders, {} stalls",
-                        n + 1, lablink::SessionEndName(st.end), st.steps, rate, st.received, st.lost, st.duplicated,
-                        st.reordered, st.corrupt, st.injected_drops, st.injected_duplicates, st.injected_reorders,
-                        st.injected_stalls));
+    LogSession(o, n, rate, st);
     if (st.end == lablink::SessionEnd::kStopped) break;
     if (st.end == lablink::SessionEnd::kIdleTimeout && st.steps == 0 && o.sessions > 0) break;
   }
@@ -379,9 +398,15 @@ int ServeLab(const Scenario& s, const LabServeOptions& o, const std::atomic<bool
 }
 
 int ServeSimApp(const Scenario& s, const LabServeOptions& o, double timeout_s, const std::atomic<bool>* stop) {
-  if (!IsHybridKind(s))
+  const Kind& kind = KindOf(s);
+  if (!kind.simapp)
     throw ConfigError::At(s.path, "kind", fmt::format("\"{}\"", s.root["kind"].value_or(std::string())),
-                          "`rths lab --simapp` serves the damper of a hybrid-test scenario (one without a kind)");
+                          fmt::format("`rths lab --simapp` serves the damper of {}; this kind has no SimApp specimen",
+                                      DescribeKinds([](const Kind& k) { return k.simapp != nullptr; })));
+  return kind.simapp(s, o, timeout_s, stop);
+}
+
+int ServeHybridSimApp(const Scenario& s, const LabServeOptions& o, double timeout_s, const std::atomic<bool>* stop) {
   BuiltTest b = BuildTest(s);
   if (!b.parts.damper) throw ConfigError::At(s.path, "damper", "", "the scenario has no damper to serve");
   auto log = [&](const std::string& m) {

@@ -131,9 +131,10 @@ class StepLoop {
   void EndLive(const char* reason);
 };
 
-// `rths lab`: serves the emulated rig of a hybrid scenario (its actuator, specimen and sensors)
-// over the lab link, one session after another (sessions <= 0: until *stop). Prints one line
-// per session through `log`. Returns 0, or 2 when the scenario is not a hybrid one.
+// `rths lab`: serves the lab side of a scenario over the lab link, one session after another
+// (sessions <= 0: until *stop), built for each session by its kind's Kind::lab_rig
+// (scenario/kinds.h; the hybrid test: its emulated rig, HybridLabRig). Prints one line per
+// session through `log`. Returns 0; a kind without a lab side is a ConfigError before listening.
 struct LabServeOptions {
   std::string listen = "127.0.0.1:0";
   bool allow_remote = false;
@@ -156,13 +157,27 @@ struct LabServeOptions {
 };
 int ServeLab(const Scenario& s, const LabServeOptions& o, const std::atomic<bool>* stop);
 
-// `rths lab --simapp`: serves the scenario's damper as a 1-DOF OpenFresco/OpenSees SimApp
+// What `rths lab` serves in one session: the rig's handler, the link layout it speaks and the
+// loop rate, fresh (at rest, sensors reseeded) from each call of a kind's builder.
+struct LabRig {
+  std::unique_ptr<lablink::RigHandler> handler;
+  lablink::Layout layout;
+  double rate_hz = 0;
+};
+// The hybrid test's: its emulated rig (actuator, specimen and sensors, hybrid::EmulatedLab) with
+// the layout HybridLabLayout. Throws ConfigError for a scenario that does not build.
+LabRig HybridLabRig(const Scenario& s);
+
+// `rths lab --simapp`: serves the scenario's specimen through its kind's Kind::simapp, a
+// ConfigError for a kind without one.
+int ServeSimApp(const Scenario& s, const LabServeOptions& o, double timeout_s, const std::atomic<bool>* stop);
+// The hybrid test's: serves the scenario's damper as a 1-DOF OpenFresco/OpenSees SimApp
 // specimen over TCP (lablink/simapp.h, DamperSpecimen), one client after another. The command
 // is DOF 2 of the client (o.simapp_command_dof), else o.simapp_command, else the scenario's
 // control case when it is passive (passive_on: its current); a feedback control case without
 // either is a ConfigError before listening. One line per session through o.log.
 // Returns 0 when every session ended with action 99; otherwise 3, after a last line giving the
 // reason (with o.sessions = 0, a wait for a client that times out is not a session).
-int ServeSimApp(const Scenario& s, const LabServeOptions& o, double timeout_s, const std::atomic<bool>* stop);
+int ServeHybridSimApp(const Scenario& s, const LabServeOptions& o, double timeout_s, const std::atomic<bool>* stop);
 
 }  // namespace rths::scenario

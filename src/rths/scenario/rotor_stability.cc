@@ -12,6 +12,7 @@
 
 #include "rths/core/error.h"
 #include "rths/scenario/build.h"
+#include "rths/scenario/kinds.h"
 #include "rths/scenario/table_reader.h"
 
 namespace rths::scenario {
@@ -385,6 +386,15 @@ std::string FormatRotorStability(const RotorStabilityPrediction& p) {
   else
     s += "  predicted: stable for all delays under both slopes\n";
   return s;
+}
+
+StabilityReport RotorStabilityReport(const Scenario& s) {
+  const RotorStabilityPrediction p = PredictRotorStability(s);
+  StabilityReport r;
+  r.json = RotorStabilityJson(p);
+  r.json["file"] = s.path;
+  r.text = fmt::format("rotor blade ({} modes) with a delayed damper\n", structures::kBladeModes) + FormatRotorStability(p);
+  return r;
 }
 
 }  // namespace rths::scenario

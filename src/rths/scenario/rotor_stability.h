@@ -48,6 +48,8 @@
 
 namespace rths::scenario {
 
+struct StabilityReport;  // scenario/kinds.h
+
 struct DamperSlopes {
   double c1 = 0.0, c2 = 0.0;      // N s/m
   double knee_velocity_mps = 0.0;  // v_k (0 when the slopes were given)
@@ -106,5 +108,10 @@ nlohmann::json RotorStabilityJson(const RotorStabilityPrediction& p);
 
 // One paragraph for a terminal.
 std::string FormatRotorStability(const RotorStabilityPrediction& p);
+
+// `rths stability` of a rotor-blade scenario (the rotor kinds' Kind::stability): the prediction
+// as RotorStabilityJson with `file`, and as "rotor blade (8 modes) with a delayed damper" and
+// FormatRotorStability.
+StabilityReport RotorStabilityReport(const Scenario& s);
 
 }  // namespace rths::scenario

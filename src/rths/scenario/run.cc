@@ -16,11 +16,8 @@
 #include "rths/analysis/tracking.h"
 #include "rths/core/units.h"
 #include "rths/runtime/signal_files.h"
-#include "rths/scenario/characterization.h"
+#include "rths/scenario/kinds.h"
 #include "rths/scenario/modes.h"
-#include "rths/scenario/rail_hil.h"
-#include "rths/scenario/rotor_rtds.h"
-#include "rths/scenario/rotor_steady_state.h"
 #include "rths/scenario/table_reader.h"
 
 namespace rths::scenario {
@@ -76,17 +73,16 @@ nlohmann::json Tracking(const Recording& rec, const Recording* reference, bool f
 RunResult RunScenario(const Scenario& s, const RunOptions& o) {
   if (std::find(RunModes().begin(), RunModes().end(), o.mode) == RunModes().end())
     throw ConfigError(fmt::format("unknown mode \"{}\" (allowed: virtual, realtime, lab)", o.mode));
-  if (o.mode == "lab" && !IsHybridKind(s))
+  const Kind& kind = KindOf(s);
+  if (!RunsIn(kind, o.mode)) {
+    std::string modes;
+    for (std::size_t i = 0; i < kind.modes.size(); ++i)
+      modes += (i == 0 ? "" : i + 1 == kind.modes.size() ? " or " : ", ") + kind.modes[i];
+    const std::string runs = DescribeKinds([&](const Kind& k) { return RunsIn(k, o.mode); });
     throw ConfigError::At(s.path, "kind", fmt::format("\"{}\"", s.root["kind"].value_or(std::string())),
-                          "--mode lab runs hybrid-test scenarios (the building benchmark and others without a kind); this kind runs in virtual or realtime mode");
-  if (o.mode == "realtime" && !IsHybridKind(s) && !IsRotorRtds(s) && !IsRailHil(s))
-    throw ConfigError::At(s.path, "kind", fmt::format("\"{}\"", s.root["kind"].value_or(std::string())),
-                          "--mode realtime runs hybrid-test scenarios and kinds rotor_rtds and rail_hil; this kind runs in virtual mode");
-  if (IsCharacterization(s)) return RunCharacterization(s, o);
-  if (IsRotorRtds(s)) return RunRotorRtds(s, o);
-  if (IsRailHil(s)) return RunRailHil(s, o);
-  if (IsRotorSteadyState(s)) return RunRotorSteadyState(s, o);
-  return RunScenario(s, BuildTest(s), o);
+                          fmt::format("--mode {} runs {}; this kind runs in {} mode", o.mode, runs, modes));
+  }
+  return kind.run(s, o);
 }
 
 RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
@@ -211,10 +207,6 @@ const std::vector<std::string>& RunModes() {
   return m;
 }
 
-bool IsHybridKind(const Scenario& s) {
-  return !IsCharacterization(s) && !IsRotorRtds(s) && !IsRailHil(s) && !IsRotorSteadyState(s);
-}
-
 nlohmann::json LiveParametersJson(const runtime::ParameterRegistry& params) {
   nlohmann::json out = nlohmann::json::object();
   auto num = [](double v) { return std::isnan(v) ? nlohmann::json() : nlohmann::json(v); };
@@ -268,9 +260,6 @@ void WriteRunFiles(const RunOptions& o, const Recording& rec, const runtime::Sig
   r.files.insert(r.files.begin(), sj);
 }
 
-namespace {
-
-// "live parameters changed: NAME initial -> final ..." for the summary text ("" when none).
 std::string LiveParametersChanged(const nlohmann::json& j) {
   if (!j.contains("live_parameters")) return "";
   std::string changed;
@@ -282,155 +271,13 @@ std::string LiveParametersChanged(const nlohmann::json& j) {
   return changed.empty() ? "" : "live parameters changed:" + changed + "\n";
 }
 
-}  // namespace
-
 std::string FormatSummary(const nlohmann::json& j) {
+  const Kind* kind = FindKind(j.value("kind", "hybrid"));
+  return (kind ? *kind : Kinds().back()).format_summary(j);
+}
+
+std::string FormatHybridSummary(const nlohmann::json& j) {
   std::string out;
-  if (j.value("kind", "hybrid") == "rotor_steady_state") return FormatRotorSteadyStateSummary(j);
-  if (j.value("kind", "hybrid") == "characterization") {
-    const auto& mo = j["motion"];
-    if (mo.value("type", "") == "record") {  // a displacement record (matlab/mat_file.h)
-      out += fmt::format("{}: damper {} alone, displacement record {} ({}, {} samples, {:.3f} s, max |x| {:.3f} mm), {:.3f} A\n",
-                         j["scenario"].get<std::string>(), j["test"]["damper"].get<std::string>(),
-                         mo["record"].get<std::string>(), mo["variable"].get<std::string>(),
-                         mo["samples"].get<std::size_t>(), mo["record_duration_s"].get<double>(),
-                         mo["max_abs_displacement_m"].get<double>() * 1e3, mo["current_A"].get<double>());
-    } else if (mo.contains("type")) {  // top-level motion layout (seed 003)
-      const bool tri = mo["type"] == "triangular";
-      out += fmt::format("{}: damper {} alone, {} {}, {:.3f} mm, {:.3f} A, {} cycles\n",
-                         j["scenario"].get<std::string>(), j["test"]["damper"].get<std::string>(),
-                         tri ? fmt::format("{:.4f} m/s", mo["velocity_m_s"].get<double>())
-                             : fmt::format("{} Hz", mo["frequency_hz"].get<double>()),
-                         tri ? "triangular" : "sine", mo["amplitude_m"].get<double>() * 1e3,
-                         mo["current_A"].get<double>(), mo["cycles"].get<int>());
-    } else {
-      out += fmt::format("{}: damper {} alone, {} Hz sine, {:.1f} mm/s peak velocity ({:.3f} mm), {} cycles\n",
-                         j["scenario"].get<std::string>(), j["test"]["damper"].get<std::string>(),
-                         mo["frequency_hz"].get<double>(), mo["velocity_amplitude_mm_s"].get<double>(),
-                         mo["amplitude_mm"].get<double>(), mo["cycles"].get<int>());
-    }
-    out += fmt::format("stop: {} at {:.3f} s\n", j["stop"]["reason"].get<std::string>(), j["stop"]["time_s"].get<double>());
-    out += fmt::format("peak damper force [kN]    {:>8.2f}\n", j["peaks"]["damper_force_kN"].get<double>());
-    if (j.contains("damper") && j["damper"].contains("steady_force_N")) {
-      const auto& d = j["damper"];
-      out += fmt::format("steady force [N]          {:>8.1f}   (v > 0: {:.1f}, v < 0: {:.1f}){}\n",
-                         d["steady_force_N"].get<double>(), d["steady_force_up_N"].get<double>(),
-                         d["steady_force_down_N"].get<double>(),
-                         d.contains("temperature_C") ? fmt::format("  at {:.1f} °C", d["temperature_C"].get<double>()) : "");
-    }
-    if (j.contains("equivalent_damping_N_s_per_m"))
-      out += fmt::format("energy per cycle [J]      {:>8.1f}   equivalent damping [kN*s/m] {:.2f}\n",
-                         j["energy_per_cycle_J"].get<double>(), j["equivalent_damping_N_s_per_m"].get<double>() / 1e3);
-    else if (j.contains("energy_per_cycle_J"))
-      out += fmt::format("energy per cycle [J]      {:>8.1f}\n", j["energy_per_cycle_J"].get<double>());
-    return out;
-  }
-  if (j.value("kind", "hybrid") == "rail_hil") {
-    auto d = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : std::nan(""); };
-    const auto& t = j["tracking"];
-    const auto& c = j["carbody"];
-    out += fmt::format("{}: rail-vehicle HIL, specimen {} at {:.1f} °C, inverse {}, {} Hz, {:.2f} s\n",
-                       j["scenario"].get<std::string>(), j["test"]["specimen"].get<std::string>(),
-                       j["temperature_C"].get<double>(), j["inverse"].get<std::string>(), j["rate_hz"].get<double>(),
-                       j["duration_s"].get<double>());
-    out += fmt::format("stop: {} at {:.3f} s\n", j["stop"]["reason"].get<std::string>(), j["stop"]["time_s"].get<double>());
-    out += fmt::format("tracking from {:.1f} s: kappa {:.3f} (seed 003 Table 5: {}), RMSE {:.1f} N (damper side)\n",
-                       t["window_start_s"].get<double>(), d(t["kappa"]),
-                       t["seed_003_kappa"].is_number() ? fmt::format("{:.3f}", d(t["seed_003_kappa"])) : "--", d(t["rmse_N"]));
-    out += fmt::format("  against the feasible force (0-{:.1f} A at the stroke rate): kappa {:.3f}; {:.1f} % of samples feasible "
-                       "({:.1f} % dissipative); R^2 (variance of F_d) {:.3f}\n",
-                       t["feasible_current_A"][1].get<double>(), d(t["kappa_feasible"]), 100.0 * d(t["feasible_fraction"]),
-                       100.0 * d(t["dissipative_fraction"]), d(t["r2"]));
-    out += fmt::format("force rms: desired {:.1f} N, measured {:.1f} N; peaks: desired {:.1f} N, measured {:.1f} N, current {:.3f} A\n",
-                       d(t["desired_force_rms_N"]), d(t["measured_force_rms_N"]), j["peaks"]["desired_force_N"].get<double>(),
-                       j["peaks"]["measured_force_N"].get<double>(), j["peaks"]["current_A"].get<double>());
-    out += fmt::format("carbody rms: velocity {:.2f} mm/s (estimate {:.2f} mm/s), acceleration {:.4f} m/s^2\n",
-                       d(c["velocity_rms_m_s"]) * 1e3, d(c["velocity_estimate_rms_m_s"]) * 1e3, d(c["acceleration_rms_m_s2"]));
-    out += LiveParametersChanged(j);
-    out += fmt::format("compute: {:.3f} s wall\n", j["timing"]["wall_s"].get<double>());
-    return out;
-  }
-  if (j.value("kind", "hybrid") == "rotor_rtds") {
-    out += fmt::format("{}: rotor RTDS, specimen {}, numerical damper {}, actuator {}, {} Hz, {:.2f} s\n",
-                       j["scenario"].get<std::string>(), j["test"]["specimen"].get<std::string>(),
-                       j["test"]["numerical_damper"].get<std::string>(), j["test"]["actuator"].get<std::string>(),
-                       j["rate_hz"].get<double>(), j["duration_s"].get<double>());
-    const auto& id = j["identification"];
-    if (!id.value("skipped", true))
-      out += fmt::format("identified G_n(s) = {:.1f}/(s + {:.1f})  R^2 = {:.5f}  (seed 000 Eq. 17: 166.5/(s + 169.3))\n",
-                         id["gain_1_s"].get<double>(), id["pole_1_s"].get<double>(), id["r_squared"].get<double>());
-    const auto& c = j["compensator"];
-    if (c.contains("pole_1_s"))
-      out += fmt::format("compensator (s + {:.1f})/{:.1f}: lead {:.2f} ms at 3.5 Hz ({:+.2f} ms residual vs nominal)\n",
-                         c["pole_1_s"].get<double>(), c["gain_1_s"].get<double>(), c["phase_lead_ms_at_3p5hz"].get<double>(),
-                         c["residual_delay_ms_vs_nominal"].get<double>());
-    if (j.contains("stability_prediction") && j["stability_prediction"].is_object()) {
-      const auto& sp = j["stability_prediction"];
-      if (sp.contains("critical_delay_s") && sp["critical_delay_s"].is_number())
-        out += fmt::format("predicted critical delay {:.3f} ms (slope {}, mode {}: rths stability)\n",
-                           sp["critical_delay_s"].get<double>() * 1e3,
-                           sp.value("limiting_slope", std::string("?")),
-                           sp.contains("limiting_mode_name") && sp["limiting_mode_name"].is_string()
-                               ? sp["limiting_mode_name"].get<std::string>()
-                               : std::string("?"));
-      else
-        out += "predicted: stable for all delays\n";
-    }
-    if (c.contains("measured_residual_delay_ms_at_crossing") && c["measured_residual_delay_ms_at_crossing"].is_number()) {
-      const auto& cc = c["crossing_check"];
-      out += fmt::format("residual delay at the crossing {:.2f} Hz: measured {:.3f} ms, gain {:.3f} (+-{} mm dwell); "
-                         "model-based {}\n",
-                         c["measured_crossing_frequency_hz"].get<double>(), c["measured_residual_delay_ms_at_crossing"].get<double>(),
-                         c["measured_gain_ratio_at_crossing"].get<double>(), cc["amplitude_mm"].get<double>(),
-                         c.contains("residual_delay_ms_at_crossing") && c["residual_delay_ms_at_crossing"].is_number()
-                             ? fmt::format("{:.3f} ms", c["residual_delay_ms_at_crossing"].get<double>())
-                             : std::string("-"));
-      if (cc.contains("warning")) out += "WARNING: " + cc["warning"].get<std::string>() + "\n";
-    }
-    out += fmt::format("stop: {} at {:.3f} s\n", j["stop"]["reason"].get<std::string>(), j["stop"]["time_s"].get<double>());
-    const auto& t = j["tracking"];
-    out += fmt::format("tracking z - x from {:.2f} s: rms {:.3f} mm, max {:.3f} mm", t["window_start_s"].get<double>(),
-                       t["rms_error_mm"].get<double>(), t["max_error_mm"].get<double>());
-    if (t.contains("delay_ms")) out += fmt::format(", delay {:.3f} ms", t["delay_ms"].get<double>());
-    out += "\n";
-    const auto& e = j["envelope"];
-    out += fmt::format("actuator utilization (whole run): max {:.3f}, above 0.5 {:.1f} %, above 0.75 {:.1f} % (limit {:.2f}: {})\n",
-                       e["max_utilization"].get<double>(), 100 * e["fraction_above_0p5"].get<double>(),
-                       100 * e["fraction_above_0p75"].get<double>(), e["limit"].get<double>(),
-                       e["within_limit"].get<bool>() ? "within" : "EXCEEDED");
-    if (e.contains("window")) {
-      const auto& w = e["window"];
-      out += fmt::format("  from {:.2f} s: max {:.3f}, above 0.5 {:.1f} %, above 0.75 {:.1f} % ({})\n", w["start_s"].get<double>(),
-                         w["max_utilization"].get<double>(), 100 * w["fraction_above_0p5"].get<double>(),
-                         100 * w["fraction_above_0p75"].get<double>(), w["within_limit"].get<bool>() ? "within" : "EXCEEDED");
-    }
-    const auto& p = j["peaks"];
-    out += fmt::format("peaks: z {:.2f} mm, piston velocity {:.1f} mm/s, F_meas {:.2f} kN, F_num {:.2f} kN\n",
-                       p["z_mm"].get<double>(), p["z_dot_mm_s"].get<double>(), p["F_meas_kN"].get<double>(),
-                       p["F_num_kN"].get<double>());
-    if (j.contains("scan")) {
-      const auto& sc = j["scan"];
-      out += "compensator scan (Eq. 20):\n";
-      for (const auto& q : sc["points"])
-        out += fmt::format("  a {:>9.1f}  b {:>9.1f}  extra {:>6.2f} ms  residual {:>6.2f} ms (3.5 Hz){}  {} at {:.2f} s\n",
-                           q["a_1_s"].get<double>(), q["b_1_s"].get<double>(), q["extra_delay_ms"].get<double>(),
-                           q["residual_delay_ms"].get<double>(),
-                           q.contains("residual_delay_ms_at_crossing") && q["residual_delay_ms_at_crossing"].is_number()
-                               ? fmt::format(" {:>6.2f} ms (crossing)", q["residual_delay_ms_at_crossing"].get<double>())
-                               : std::string(),
-                           q["stop_reason"].get<std::string>(), q["stop_time_s"].get<double>());
-      if (sc.contains("crossing_frequency_hz") && sc["crossing_frequency_hz"].is_number())
-        out += fmt::format("  (crossing residual delays at the predicted {:.2f} Hz, from the identified model)\n",
-                           sc["crossing_frequency_hz"].get<double>());
-      if (sc.contains("threshold"))
-        out += fmt::format("  threshold: residual delay {:.2f} ms ({})\n", sc["threshold"]["residual_delay_ms"].get<double>(),
-                           sc["threshold"]["stop_reason"].get<std::string>());
-      else
-        out += "  no point tripped the failsafe\n";
-    }
-    out += fmt::format("compute: {:.3f} s wall\n", j["timing"]["wall_s"].get<double>());
-    return out;
-  }
   auto arr = [](const nlohmann::json& a, int digits) {
     std::string s;
     for (const auto& v : a) s += fmt::format("  {:>8.{}f}", v.get<double>(), digits);

@@ -44,8 +44,8 @@ struct RunOptions {
   // signals in memory (the Python module) gets them. May be empty.
   std::function<void(const Recording& rec, const runtime::SignalFileInfo& info)> recording;
   // A live view of the run (the dashboard, `rths run --dashboard`): fed from the recorder side,
-  // offered the test's parameters and an operator stop (modes.h). Null: none. Hybrid-test and
-  // rotor_rtds scenarios; the other kinds ignore it.
+  // offered the test's parameters and an operator stop (modes.h). Null: none. The kinds with
+  // Kind::live_view (scenario/kinds.h); the other kinds ignore it.
   runtime::LiveView* live = nullptr;
 };
 
@@ -67,9 +67,6 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o);
 // mode ("virtual") and, when kind is not empty, kind.
 nlohmann::json SummaryHeader(const Scenario& s, std::string_view kind, std::string_view mode = "virtual");
 
-// A plain hybrid-test scenario (no `kind` of its own: building benchmark and the like).
-bool IsHybridKind(const Scenario& s);
-
 // The files of one run in o.out_dir (nothing when it is empty): signals.h5 (o.write_signals),
 // signals.csv (o.csv) and summary.json (r.summary); the paths are added to r.files, summary.json
 // first. Every runner (hybrid, characterization, rotor_steady_state, rotor_rtds, rail_hil) ends
@@ -83,8 +80,14 @@ void WriteRunFiles(const RunOptions& o, const Recording& rec, const runtime::Sig
 // is final != initial (NaN equal to NaN). An empty registry gives an empty object.
 nlohmann::json LiveParametersJson(const runtime::ParameterRegistry& params);
 
-// Human-readable summary (what `rths run` prints).
+// Human-readable summary (what `rths run` prints): the format of the summary's kind
+// (scenario/kinds.h; "hybrid" when it has no `kind`).
 std::string FormatSummary(const nlohmann::json& summary);
+// The hybrid test's (a scenario without a kind).
+std::string FormatHybridSummary(const nlohmann::json& summary);
+// "live parameters changed: NAME initial -> final ...\n" of a summary with `live_parameters`
+// ("" when none changed).
+std::string LiveParametersChanged(const nlohmann::json& summary);
 
 // Peaks and tracking criteria of one recording (the summary's "peaks" and "tracking").
 // Tracking: J1..J3 from xd and xm; with a reference recording and floor1_interface (a 3-storey

@@ -16,6 +16,7 @@
 #include "rths/core/error.h"
 #include "rths/core/random.h"
 #include "rths/scenario/build.h"
+#include "rths/scenario/kinds.h"
 #include "rths/scenario/run.h"
 #include "rths/runtime/signal_files.h"
 #include "rths/scenario/rotor_steady_state.h"
@@ -449,16 +450,18 @@ SweepSpec ReadSweep(const std::string& path) {
     r.Fail("reference", "must be a table of scenario keys and values");
   }
   const Scenario base = LoadScenario(sp.scenario_path);
-  sp.generic = !sp.outputs.empty() || (lists && !lists->empty()) || random || !IsRotorSteadyState(base);
+  const Kind& kind = KindOf(base);
+  sp.generic = !sp.outputs.empty() || (lists && !lists->empty()) || random || !kind.sweep_analysis;
   if (sp.generic) {
     if (sp.outputs.empty())
       r.Fail("outputs", fmt::format("is required for this sweep (the scenario's kind is \"{}\", or the file has [list] or "
                                     "[random]): the summary.json paths to tabulate, e.g. outputs = [\"peaks.drift_mm\", "
                                     "\"tracking.J2_pct\"]",
                                     base.root["kind"].value_or(std::string("hybrid test"))));
-    if (!sp.reference.empty() || root.contains("reference"))
-      r.Fail("reference", "is for the rotor steady-state analysis (a sweep without outputs, [list] or [random])");
-    if (has_bound) r.Fail("peak_force_bound", "is for the rotor steady-state analysis (a sweep without outputs, [list] or [random])");
+    const std::string analysis = fmt::format("is for the grid analysis of kind {} (a sweep without outputs, [list] or [random])",
+                                             KindNames([](const Kind& k) { return k.sweep_analysis; }));
+    if (!sp.reference.empty() || root.contains("reference")) r.Fail("reference", analysis);
+    if (has_bound) r.Fail("peak_force_bound", analysis);
     ReadGenericBlocks(sp, path, lists, random);
     // [set]: fixed overrides of every point, applied before the point's own.
     if (const toml::node* set = root.get("set")) {
@@ -481,10 +484,10 @@ SweepSpec ReadSweep(const std::string& path) {
     for (const auto& ax : sp.axes)
       for (const auto& other : sp.axes)
         if (&other != &ax && other.key == ax.key) throw ConfigError::At(path, "grid." + ax.key, "", "appears twice");
-    // The first point must build: its keys are keys the scenario reads.
-    if (IsHybridKind(base) && !sp.points.empty()) {
+    // The first point must be valid: its keys are keys the scenario reads.
+    if (kind.validate && !sp.points.empty()) {
       try {
-        BuildTest(WithLiterals(base, sp.points.front().overrides, path));
+        kind.validate(WithLiterals(base, sp.points.front().overrides, path));
       } catch (const ConfigError& e) {
         throw ConfigError(fmt::format("{}: the first point ({}) is not valid for the scenario: {}", path,
                                       Describe(sp.points.front()), e.what()));
@@ -496,9 +499,10 @@ SweepSpec ReadSweep(const std::string& path) {
   if (root.contains("set")) r.Fail("set", "is for generic sweeps (with outputs); the rotor analysis takes [reference]");
   // Every key must be one the scenario reads: build the scenario with the reference and with
   // each axis at its first value.
-  if (!IsRotorSteadyState(base))
+  if (!kind.sweep_analysis)
     throw ConfigError::At(path, "scenario", fmt::format("\"{}\"", *scen),
-                          "rths sweep runs scenarios of kind = \"rotor_steady_state\"");
+                          fmt::format("a sweep without outputs runs the grid analysis of the kinds {}",
+                                      KindNames([](const Kind& k) { return k.sweep_analysis; })));
   if (sp.axes.empty()) r.Fail("grid", "is required: a table of axes, e.g. \"semi_active.p1\" = { from = -1.0, to = 1.0, points = 17 }");
   auto check = [&](const std::string& what, const std::vector<std::pair<std::string, double>>& kv) {
     try {

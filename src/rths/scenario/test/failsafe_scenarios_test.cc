@@ -20,10 +20,7 @@
 #include <string>
 #include <vector>
 
-#include "rths/scenario/characterization.h"
-#include "rths/scenario/rail_hil.h"
-#include "rths/scenario/rotor_rtds.h"
-#include "rths/scenario/rotor_steady_state.h"
+#include "rths/scenario/kinds.h"
 #include "rths/scenario/run.h"
 #include "rths/scenario/scenario.h"
 #include "rths/runtime/signal_files.h"
@@ -82,6 +79,38 @@ void PrintMargins(const std::string& what, const nlohmann::json& j) {
               o["max_force_fraction"].get<double>());
 }
 
+using Variants = std::vector<std::vector<std::string>>;
+
+// The setups each kind (scenario/kinds.h) is run in, by kind name.
+const std::map<std::string, Variants>& SetupsOfKind() {
+  static const std::map<std::string, Variants> setups = [] {
+    std::map<std::string, Variants> m;
+    // The rig of seed 000, its first-order stand-in and direct coupling; the sweep shortened to
+    // 20 s and the test to 12 s (γ = 1 from 11 s).
+    for (const char* act : {"rig", "first_order_delay", "none"})
+      m["rotor_rtds"].push_back({std::string("actuator.model=\"") + act + "\"", "identification.duration_s=20", "duration_s=12"});
+    for (const char* inv : {"lookup", "tf_bpnn"})
+      for (const char* servo : {"first_order_delay", "none"})
+        m["rail_hil"].push_back({std::string("inverse=\"") + inv + "\"", std::string("servo.model=\"") + servo + "\"",
+                                 "duration_s=12"});
+    m["characterization"] = {{}};
+    m["rotor_steady_state"] = {{}};
+    // The building benchmark: every Table 1 control case in every setup, whole record.
+    for (const char* setup : {"sim", "illinois", "lehigh"})
+      for (const char* control : {"uncontrolled", "passive_off", "passive_on", "clipped_optimal_bang_bang",
+                                  "clipped_optimal_force_tracking", "odbd_bang_bang", "odbd_force_tracking"})
+        m["hybrid"].push_back({std::string("setup=\"") + setup + "\"", std::string("control=\"") + control + "\""});
+    return m;
+  }();
+  return setups;
+}
+
+// A kind added to the registry is added here too, with its setups.
+TEST(FailsafeScenarios, EveryKindHasItsSetups) {
+  for (const Kind& k : Kinds()) EXPECT_TRUE(SetupsOfKind().count(k.name)) << k.name;
+  EXPECT_EQ(SetupsOfKind().size(), Kinds().size());
+}
+
 // Every scenario file in scenarios/ (sweep definitions, which name a `scenario`, are run through
 // the scenario they name), in every setup its kind has: none stops on anything but completion.
 TEST(FailsafeScenarios, NoShippedScenarioTripsInAnySetup) {
@@ -91,25 +120,7 @@ TEST(FailsafeScenarios, NoShippedScenarioTripsInAnySetup) {
     if (file.extension() != ".toml") continue;
     if (std::regex_search(Text(file), std::regex(R"(^scenario\s*=)", std::regex::multiline))) continue;
     const auto s = LoadScenario(file.string(), {});
-    std::vector<std::vector<std::string>> variants;
-    if (IsRotorRtds(s)) {
-      // The rig of seed 000, its first-order stand-in and direct coupling; the sweep shortened
-      // to 20 s and the test to 12 s (γ = 1 from 11 s).
-      for (const char* act : {"rig", "first_order_delay", "none"})
-        variants.push_back({std::string("actuator.model=\"") + act + "\"", "identification.duration_s=20", "duration_s=12"});
-    } else if (IsRailHil(s)) {
-      for (const char* inv : {"lookup", "tf_bpnn"})
-        for (const char* servo : {"first_order_delay", "none"})
-          variants.push_back({std::string("inverse=\"") + inv + "\"", std::string("servo.model=\"") + servo + "\"",
-                              "duration_s=12"});
-    } else if (IsCharacterization(s) || IsRotorSteadyState(s)) {
-      variants.push_back({});
-    } else {  // the building benchmark: every Table 1 control case in every setup, whole record
-      for (const char* setup : {"sim", "illinois", "lehigh"})
-        for (const char* control : {"uncontrolled", "passive_off", "passive_on", "clipped_optimal_bang_bang",
-                                    "clipped_optimal_force_tracking", "odbd_bang_bang", "odbd_force_tracking"})
-          variants.push_back({std::string("setup=\"") + setup + "\"", std::string("control=\"") + control + "\""});
-    }
+    const Variants& variants = SetupsOfKind().at(KindOf(s).name);
     for (const auto& v : variants) {
       std::string what = file.filename().string();
       for (const auto& set : v) what += " " + set;
