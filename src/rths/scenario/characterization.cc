@@ -28,17 +28,13 @@ bool IsCharacterization(const Scenario& s) {
   return k && *k == "characterization";
 }
 
-RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
-  namespace fs = std::filesystem;
-  TableReader r(&s.root, s.path, "");
-  r.String("name", "");
-  r.String("description", "");
-  r.String("kind", "characterization", {"characterization"});
-  const double rate = r.Number("rate_hz", 1000.0, 10.0, 1e6);
-  // Two layouts: a [motion] table (sine, seed 000) or top-level keys with motion = "triangular" |
-  // "sine" (seed 003 / issue 4 contract). See the header.
-  const bool flat = s.root["motion"].is_string();
-  bool triangular = false;
+namespace {
+
+// The prescribed motion, as read from either layout (see the header).
+struct CharMotion {
+  bool flat = false;        // top-level keys (seed 003) rather than a [motion] table
+  bool is_record = false;   // motion = "record"
+  bool triangular = false;  // motion = "triangular"
   double f = 0.0, X = 0.0, command = 0.0, settle = 0.5;
   int cycles = 0, ramp = 0;
   std::optional<double> temperature;
@@ -46,178 +42,291 @@ RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
   // imposed by linear interpolation (velocity: the slope of each sample interval).
   std::vector<double> rec_t, rec_x;
   std::string rec_file, rec_var;
-  const bool is_record = flat && s.root["motion"].value<std::string>() == std::optional<std::string>("record");
-  if (is_record) {
-    r.String("motion", "record", {"triangular", "sine", "record"});
-    auto file = r.OptionalString("record");
-    if (!file) r.Fail("record", "is required for motion = \"record\": a .mat file with the displacement (m)");
-    try {
-      rec_file = excitation::FindDataFile(*file, s.dir).string();
-    } catch (const ConfigError& e) {
-      std::string m = e.what();
-      auto pos = m.find("data file not found");
-      throw ConfigError::At(s.path, "record", fmt::format("\"{}\"", *file), pos == std::string::npos ? m : m.substr(pos));
-    }
-    rec_var = r.String("variable", "x");
-    const auto tvar = r.OptionalString("time_variable");
-    const auto dt = r.OptionalNumber("dt_s", 1e-9, 10.0);
-    if (tvar.has_value() == dt.has_value())
-      r.Fail(dt ? "time_variable" : "dt_s", "give exactly one of dt_s and time_variable for motion = \"record\"");
-    matlab::MatFile mf(rec_file);
-    rec_x = mf.Vector(rec_var, "variable, displacement in m", 2,
-                      "expected an N×1 displacement with dt_s or time_variable");
-    if (tvar) {
-      rec_t = mf.Vector(*tvar, "time_variable, s", 2);
-      if (rec_t.size() != rec_x.size())
-        mf.Fail(*tvar, "time_variable, s", fmt::format("has {} element(s) but '{}' has {}", rec_t.size(), rec_var, rec_x.size()));
-      for (std::size_t k = 1; k < rec_t.size(); ++k)
-        if (!(rec_t[k] > rec_t[k - 1]))
-          mf.Fail(*tvar, "time_variable, s", fmt::format("is not strictly increasing at element {}", k + 1));
-      const double t0 = rec_t.front();
-      for (double& t : rec_t) t -= t0;
-    } else {
-      for (std::size_t k = 0; k < rec_x.size(); ++k) rec_t.push_back(static_cast<double>(k) * *dt);
-    }
-    for (double x : rec_x) X = std::max(X, std::abs(x));
-    f = 1.0 / rec_t.back();
-    cycles = 1;
-    command = r.Number("current_A", 0.0, -100.0, 100.0);
-    temperature = r.OptionalNumber("temperature_C", -60.0, 200.0);
-  } else if (flat) {
-    triangular = r.String("motion", "sine", {"triangular", "sine", "record"}) == "triangular";
-    X = r.RequiredNumber("amplitude_m", 1e-9, 10.0);
-    // Exactly one of velocity_m_s (triangular: the constant speed; sine: the peak velocity) and
-    // frequency_hz.
-    auto vel = r.OptionalNumber("velocity_m_s", 1e-9, 100.0);
-    auto freq = r.OptionalNumber("frequency_hz", 1e-4, 1e3);
-    if (vel.has_value() == freq.has_value())
-      r.Fail(vel ? "frequency_hz" : "velocity_m_s", "give exactly one of velocity_m_s and frequency_hz");
-    f = freq ? *freq : triangular ? *vel / (4.0 * X) : *vel / (2 * M_PI * X);
-    if (triangular) {
-      if (r.Has("ramp_cycles")) r.Fail("ramp_cycles", "is for motion = \"sine\" only");
-    } else {
-      ramp = static_cast<int>(r.Integer("ramp_cycles", 0, 0, 1000));
-    }
-    cycles = static_cast<int>(r.Integer("cycles", 3, 1, 100000));
-    command = r.Number("current_A", 0.0, -100.0, 100.0);
-    temperature = r.OptionalNumber("temperature_C", -60.0, 200.0);
-    settle = r.Number("settle_fraction", 0.5, 0.0, 0.95);
-  } else {
-    auto m = r.Sub("motion");
-    if (!m.present()) r.Fail("motion", "is required for kind = \"characterization\": a [motion] table, or motion = \"triangular\" | \"sine\"");
-    f = m.RequiredNumber("frequency_hz", 1e-3, 1e3);
-    auto vel = m.OptionalNumber("velocity_amplitude_mm_s", 1e-6, 1e7);
-    auto amp = m.OptionalNumber("amplitude_mm", 1e-6, 1e5);
-    if (vel.has_value() == amp.has_value())
-      m.Fail(vel ? "amplitude_mm" : "velocity_amplitude_mm_s", "give exactly one of velocity_amplitude_mm_s and amplitude_mm");
-    X = amp ? *amp * units::kMm : *vel * units::kMm / (2 * M_PI * f);
-    cycles = static_cast<int>(m.Integer("cycles", 6, 1, 100000));
-    ramp = static_cast<int>(m.Integer("ramp_cycles", 2, 0, 1000));
-    command = m.Number("command", 0.0, -1e3, 1e3);
-    m.CheckUnknown();
+};
+
+void ReadRecordMotion(const Scenario& s, TableReader& r, CharMotion& m) {
+  r.String("motion", "record", {"triangular", "sine", "record"});
+  auto file = r.OptionalString("record");
+  if (!file) r.Fail("record", "is required for motion = \"record\": a .mat file with the displacement (m)");
+  try {
+    m.rec_file = excitation::FindDataFile(*file, s.dir).string();
+  } catch (const ConfigError& e) {
+    std::string msg = e.what();
+    auto pos = msg.find("data file not found");
+    throw ConfigError::At(s.path, "record", fmt::format("\"{}\"", *file), pos == std::string::npos ? msg : msg.substr(pos));
   }
-  const double w = 2 * M_PI * f;
+  m.rec_var = r.String("variable", "x");
+  const auto tvar = r.OptionalString("time_variable");
+  const auto dt = r.OptionalNumber("dt_s", 1e-9, 10.0);
+  if (tvar.has_value() == dt.has_value())
+    r.Fail(dt ? "time_variable" : "dt_s", "give exactly one of dt_s and time_variable for motion = \"record\"");
+  matlab::MatFile mf(m.rec_file);
+  m.rec_x = mf.Vector(m.rec_var, "variable, displacement in m", 2, "expected an N×1 displacement with dt_s or time_variable");
+  if (tvar) {
+    m.rec_t = mf.Vector(*tvar, "time_variable, s", 2);
+    if (m.rec_t.size() != m.rec_x.size())
+      mf.Fail(*tvar, "time_variable, s",
+              fmt::format("has {} element(s) but '{}' has {}", m.rec_t.size(), m.rec_var, m.rec_x.size()));
+    for (std::size_t k = 1; k < m.rec_t.size(); ++k)
+      if (!(m.rec_t[k] > m.rec_t[k - 1]))
+        mf.Fail(*tvar, "time_variable, s", fmt::format("is not strictly increasing at element {}", k + 1));
+    const double t0 = m.rec_t.front();
+    for (double& t : m.rec_t) t -= t0;
+  } else {
+    for (std::size_t k = 0; k < m.rec_x.size(); ++k) m.rec_t.push_back(static_cast<double>(k) * *dt);
+  }
+  for (double x : m.rec_x) m.X = std::max(m.X, std::abs(x));
+  m.f = 1.0 / m.rec_t.back();
+  m.cycles = 1;
+  m.command = r.Number("current_A", 0.0, -100.0, 100.0);
+  m.temperature = r.OptionalNumber("temperature_C", -60.0, 200.0);
+}
+
+void ReadFlatMotion(TableReader& r, CharMotion& m) {
+  m.triangular = r.String("motion", "sine", {"triangular", "sine", "record"}) == "triangular";
+  m.X = r.RequiredNumber("amplitude_m", 1e-9, 10.0);
+  // Exactly one of velocity_m_s (triangular: the constant speed; sine: the peak velocity) and
+  // frequency_hz.
+  auto vel = r.OptionalNumber("velocity_m_s", 1e-9, 100.0);
+  auto freq = r.OptionalNumber("frequency_hz", 1e-4, 1e3);
+  if (vel.has_value() == freq.has_value())
+    r.Fail(vel ? "frequency_hz" : "velocity_m_s", "give exactly one of velocity_m_s and frequency_hz");
+  m.f = freq ? *freq : m.triangular ? *vel / (4.0 * m.X) : *vel / (2 * M_PI * m.X);
+  if (m.triangular) {
+    if (r.Has("ramp_cycles")) r.Fail("ramp_cycles", "is for motion = \"sine\" only");
+  } else {
+    m.ramp = static_cast<int>(r.Integer("ramp_cycles", 0, 0, 1000));
+  }
+  m.cycles = static_cast<int>(r.Integer("cycles", 3, 1, 100000));
+  m.command = r.Number("current_A", 0.0, -100.0, 100.0);
+  m.temperature = r.OptionalNumber("temperature_C", -60.0, 200.0);
+  m.settle = r.Number("settle_fraction", 0.5, 0.0, 0.95);
+}
+
+void ReadMotionTable(TableReader& r, CharMotion& m) {
+  auto t = r.Sub("motion");
+  if (!t.present()) r.Fail("motion", "is required for kind = \"characterization\": a [motion] table, or motion = \"triangular\" | \"sine\"");
+  m.f = t.RequiredNumber("frequency_hz", 1e-3, 1e3);
+  auto vel = t.OptionalNumber("velocity_amplitude_mm_s", 1e-6, 1e7);
+  auto amp = t.OptionalNumber("amplitude_mm", 1e-6, 1e5);
+  if (vel.has_value() == amp.has_value())
+    t.Fail(vel ? "amplitude_mm" : "velocity_amplitude_mm_s", "give exactly one of velocity_amplitude_mm_s and amplitude_mm");
+  m.X = amp ? *amp * units::kMm : *vel * units::kMm / (2 * M_PI * m.f);
+  m.cycles = static_cast<int>(t.Integer("cycles", 6, 1, 100000));
+  m.ramp = static_cast<int>(t.Integer("ramp_cycles", 2, 0, 1000));
+  m.command = t.Number("command", 0.0, -1e3, 1e3);
+  t.CheckUnknown();
+}
+
+// Two layouts: a [motion] table (sine, seed 000) or top-level keys with motion = "triangular" |
+// "sine" | "record" (seed 003). See the header.
+CharMotion ReadMotion(const Scenario& s, TableReader& r) {
+  CharMotion m;
+  m.flat = s.root["motion"].is_string();
+  m.is_record = m.flat && s.root["motion"].value<std::string>() == std::optional<std::string>("record");
+  if (m.is_record) ReadRecordMotion(s, r, m);
+  else if (m.flat) ReadFlatMotion(r, m);
+  else ReadMotionTable(r, m);
+  return m;
+}
+
+// The imposed motion at time t.
+Motion MotionAt(const CharMotion& m, double t) {
+  if (m.is_record) {
+    const auto& rt = m.rec_t;
+    const auto& rx = m.rec_x;
+    const auto it = std::upper_bound(rt.begin(), rt.end(), t);
+    const std::size_t b = std::clamp<std::size_t>(static_cast<std::size_t>(it - rt.begin()), 1, rt.size() - 1);
+    const double h = rt[b] - rt[b - 1], v = (rx[b] - rx[b - 1]) / h;
+    const double s01 = std::clamp((t - rt[b - 1]) / h, 0.0, 1.0);
+    return Motion{rx[b - 1] + s01 * (rx[b] - rx[b - 1]), v, 0.0};
+  }
+  const double f = m.f, X = m.X;
+  if (m.triangular) {
+    // x = X tri(t/T): 0 → X over T/4, → −X at 3T/4, → 0 at T; v = ±4 X f.
+    const double ph = t * f - std::floor(t * f);
+    const double v = 4.0 * X * f;
+    if (ph < 0.25) return Motion{4.0 * X * ph, v, 0.0};
+    if (ph < 0.75) return Motion{X * (2.0 - 4.0 * ph), -v, 0.0};
+    return Motion{X * (4.0 * ph - 4.0), v, 0.0};
+  }
+  // amplitude taper a(t) = (1 − cos(π t / t_ramp))/2 during the ramp, 1 after.
+  const double w = 2 * M_PI * f, t_ramp = m.ramp / f;
+  double a = 1.0, da = 0.0;
+  if (t < t_ramp) {
+    a = 0.5 * (1 - std::cos(M_PI * t / t_ramp));
+    da = 0.5 * M_PI / t_ramp * std::sin(M_PI * t / t_ramp);
+  }
+  return Motion{a * X * std::sin(w * t), X * (da * std::sin(w * t) + a * w * std::cos(w * t)), 0.0};
+}
+
+// The recorded channels of the test.
+struct CharChannels {
+  Recording rec;
+  Recording::Channel ct, cx, cv, cf, cm, ci, cc;
+  CharChannels() {
+    ct = rec.Add("t", "s", "time");
+    cx = rec.Add("xm", "m", "imposed damper displacement");
+    cv = rec.Add("vm", "m/s", "imposed damper velocity");
+    cf = rec.Add("fd", "N", "damper force");
+    cm = rec.Add("fm", "N", "measured damper force");
+    ci = rec.Add("i_cmd", "A", "damper command");
+    cc = rec.Add("i_coil", "A", "damper coil current");
+  }
+};
+
+// Drives the damper through the motion for `steps` steps, its substeps on the interpolated
+// motion; returns the stop reason.
+std::string DriveDamper(const CharMotion& m, dampers::Damper& damper, int substeps, const TimeBase& tb, Tick steps,
+                        const RunOptions& o, CharChannels& ch) {
+  Recording& rec = ch.rec;
+  rec.Reserve(static_cast<std::size_t>(steps + 1));
+  auto record = [&](Tick k, const Motion& mo) {
+    rec.Set(ch.ct, tb.TimeOf(k));
+    rec.Set(ch.cx, mo.x);
+    rec.Set(ch.cv, mo.v);
+    rec.Set(ch.cf, damper.force());
+    rec.Set(ch.cm, damper.force());
+    rec.Set(ch.ci, m.command);
+    rec.Set(ch.cc, damper.current());
+    rec.Commit();
+  };
+  damper.Reset();
+  Motion m0 = MotionAt(m, 0.0);
+  record(0, m0);
+  for (Tick k = 1; k <= steps; ++k) {
+    Motion m1 = MotionAt(m, tb.TimeOf(k));
+    for (int j = 1; j <= substeps; ++j) {
+      damper.Advance(tb.dt() / substeps, Lerp(m0, m1, (j - 1.0) / substeps), Lerp(m0, m1, static_cast<double>(j) / substeps),
+                     m.command);
+    }
+    m0 = m1;
+    record(k, m1);
+    if (!damper.healthy() || !std::isfinite(damper.force())) return "failsafe:nonfinite";
+    if (o.stop_flag && o.stop_flag->load()) return o.stop_flag->load();
+  }
+  return "completed";
+}
+
+// Energy dissipated over the last full period T: ∫ F v dt over [t_end − T, t_end] by the
+// trapezoid rule on the recorded power, the partial first interval interpolated linearly (the
+// window need not start on a sample). Exact to O(h²), spectrally accurate for periodic loops.
+double EnergyOfLastPeriod(const CharChannels& ch, const TimeBase& tb, Tick steps, double f) {
+  double work = 0.0;
+  auto F = ch.rec.data(ch.cf), V = ch.rec.data(ch.cv);
+  const double T = 1.0 / f, dt = tb.dt();
+  const std::size_t n = ch.rec.size();
+  const double start = tb.TimeOf(steps) - T;
+  for (std::size_t k = 1; k < n; ++k) {
+    const double ta = tb.TimeOf(static_cast<Tick>(k - 1)), tb2 = tb.TimeOf(static_cast<Tick>(k));
+    if (tb2 <= start) continue;
+    double pa = F[k - 1] * V[k - 1], pb = F[k] * V[k];
+    double a = ta;
+    if (ta < start) {  // interpolate the power at the window start
+      pa = pa + (pb - pa) * (start - ta) / dt;
+      a = start;
+    }
+    work += 0.5 * (pa + pb) * (tb2 - a);
+  }
+  return work;
+}
+
+nlohmann::json MotionJson(const CharMotion& m) {
+  const double w = 2 * M_PI * m.f;
+  if (m.is_record)
+    return {{"type", "record"}, {"record", m.rec_file}, {"variable", m.rec_var}, {"samples", m.rec_x.size()},
+            {"record_duration_s", m.rec_t.back()}, {"max_abs_displacement_m", m.X}, {"current_A", m.command}};
+  if (m.flat) {
+    nlohmann::json j = {{"type", m.triangular ? "triangular" : "sine"}, {"amplitude_m", m.X}, {"frequency_hz", m.f},
+                        {"cycles", m.cycles}, {"current_A", m.command}, {"settle_fraction", m.settle}};
+    j["velocity_m_s"] = m.triangular ? 4.0 * m.X * m.f : m.X * w;
+    if (!m.triangular) j["ramp_cycles"] = m.ramp;
+    return j;
+  }
+  return {{"frequency_hz", m.f}, {"amplitude_mm", m.X / units::kMm}, {"velocity_amplitude_mm_s", m.X * w / units::kMm},
+          {"cycles", m.cycles}, {"ramp_cycles", m.ramp}, {"command", m.command}};
+}
+
+// Steady force: mean |F| over the constant-velocity parts. Triangular: the samples of each
+// segment between reversals (t = 0, T/4, 3T/4, ...) after the first settle_fraction of it.
+// Sine: the samples of the full-amplitude cycles where |v| >= 0.9 of the peak velocity.
+nlohmann::json SteadyForceJson(const CharMotion& m, const CharChannels& ch, double t_end) {
+  const double period = 1.0 / m.f, t_ramp = m.ramp / m.f, w = 2 * M_PI * m.f;
+  auto F = ch.rec.data(ch.cf), V = ch.rec.data(ch.cv), Tt = ch.rec.data(ch.ct);
+  double sum = 0, up = 0, down = 0;
+  long n = 0, nu = 0, nd = 0;
+  for (std::size_t k = 1; k < ch.rec.size(); ++k) {
+    const double t = Tt[k];
+    bool use;
+    if (m.triangular) {
+      // Segment boundaries b_0 = 0, b_m = T/4 + (m − 1) T/2.
+      const double u = (t - 0.25 * period) / (0.5 * period);
+      const double start = u < 0 ? 0.0 : 0.25 * period + std::floor(u) * 0.5 * period;
+      // The last segment ends with the run (a quarter period: the motion stops at x = 0).
+      const double len = std::min(u < 0 ? 0.25 * period : 0.5 * period, t_end - start);
+      use = t - start >= m.settle * len && t - start < len * (1 - 1e-9);
+    } else {
+      use = t >= t_ramp && std::abs(V[k]) >= 0.9 * m.X * w;
+    }
+    if (!use) continue;
+    sum += std::abs(F[k]);
+    ++n;
+    if (V[k] > 0) { up += F[k]; ++nu; } else { down -= F[k]; ++nd; }
+  }
+  return {{"steady_force_N", n ? sum / n : 0.0}, {"steady_samples", n},
+          {"steady_force_up_N", nu ? up / nu : 0.0}, {"steady_force_down_N", nd ? down / nd : 0.0}};
+}
+
+// summary.json `damper`: the model and command; for the top-level layout the steady forces; for
+// the BMM its temperature (and, top-level, its parameter set and yield stress).
+nlohmann::json DamperJson(const Scenario& s, const CharMotion& m, const std::string& model, dampers::BmmDamper* bmm,
+                          const CharChannels& ch, double t_end) {
+  nlohmann::json d = {{"model", model}, {"current_A", m.command}};
+  if (m.is_record) {
+    if (bmm) d["temperature_C"] = bmm->temperature_C();
+    return d;
+  }
+  d.update(SteadyForceJson(m, ch, t_end));
+  if (bmm) {
+    d["temperature_C"] = bmm->temperature_C();
+    const auto set = s.root["damper"]["parameters"].value<std::string>();
+    d["parameters"] = set.value_or("seed003_documented");
+    d["tau1_Pa"] = bmm->FluidAt(m.command).tau1;
+  }
+  return d;
+}
+
+}  // namespace
+
+RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
+  TableReader r(&s.root, s.path, "");
+  r.String("name", "");
+  r.String("description", "");
+  r.String("kind", "characterization", {"characterization"});
+  const double rate = r.Number("rate_hz", 1000.0, 10.0, 1e6);
+  const CharMotion m = ReadMotion(s, r);
   std::string model;
   int substeps = 1;
   const bool damper_temperature = r.Sub("damper").Has("temperature_C");
   auto damper = BuildDamper(s, r.Sub("damper"), &model, &substeps);
   r.CheckUnknown();
   auto* bmm = dynamic_cast<dampers::BmmDamper*>(damper.get());
-  if (temperature) {
+  if (m.temperature) {
     if (!bmm) r.Fail("temperature_C", fmt::format("needs damper.model = \"bmm\" (model \"{}\" has no temperature)", model));
     if (damper_temperature) r.Fail("temperature_C", "is also given as damper.temperature_C; give it once");
-    bmm->set_temperature_C(*temperature);
+    bmm->set_temperature_C(*m.temperature);
   }
 
   TimeBase tb(rate);
-  const Tick steps = tb.StepsIn((ramp + cycles) / f);
-  if (steps < 4) r.Fail(flat ? "amplitude_m" : "motion", fmt::format("the motion lasts {} steps at {} Hz; it needs at least 4", steps, rate));
-  Recording rec;
-  auto ct = rec.Add("t", "s", "time"), cx = rec.Add("xm", "m", "imposed damper displacement"),
-       cv = rec.Add("vm", "m/s", "imposed damper velocity"), cf = rec.Add("fd", "N", "damper force"),
-       cm = rec.Add("fm", "N", "measured damper force"), ci = rec.Add("i_cmd", "A", "damper command"),
-       cc = rec.Add("i_coil", "A", "damper coil current");
-  rec.Reserve(static_cast<std::size_t>(steps + 1));
-  const double t_ramp = ramp / f;
-  const double period = 1.0 / f;
-  auto motion = [&](double t) {
-    if (is_record) {
-      const auto it = std::upper_bound(rec_t.begin(), rec_t.end(), t);
-      const std::size_t b = std::clamp<std::size_t>(static_cast<std::size_t>(it - rec_t.begin()), 1, rec_t.size() - 1);
-      const double h = rec_t[b] - rec_t[b - 1], v = (rec_x[b] - rec_x[b - 1]) / h;
-      const double s01 = std::clamp((t - rec_t[b - 1]) / h, 0.0, 1.0);
-      return Motion{rec_x[b - 1] + s01 * (rec_x[b] - rec_x[b - 1]), v, 0.0};
-    }
-    if (triangular) {
-      // x = X tri(t/T): 0 → X over T/4, → −X at 3T/4, → 0 at T; v = ±4 X f.
-      const double ph = t * f - std::floor(t * f);
-      const double v = 4.0 * X * f;
-      if (ph < 0.25) return Motion{4.0 * X * ph, v, 0.0};
-      if (ph < 0.75) return Motion{X * (2.0 - 4.0 * ph), -v, 0.0};
-      return Motion{X * (4.0 * ph - 4.0), v, 0.0};
-    }
-    // amplitude taper a(t) = (1 − cos(π t / t_ramp))/2 during the ramp, 1 after.
-    double a = 1.0, da = 0.0;
-    if (t < t_ramp) {
-      a = 0.5 * (1 - std::cos(M_PI * t / t_ramp));
-      da = 0.5 * M_PI / t_ramp * std::sin(M_PI * t / t_ramp);
-    }
-    return Motion{a * X * std::sin(w * t), X * (da * std::sin(w * t) + a * w * std::cos(w * t)), 0.0};
-  };
-  auto record = [&](Tick k, const Motion& mo) {
-    rec.Set(ct, tb.TimeOf(k));
-    rec.Set(cx, mo.x);
-    rec.Set(cv, mo.v);
-    rec.Set(cf, damper->force());
-    rec.Set(cm, damper->force());
-    rec.Set(ci, command);
-    rec.Set(cc, damper->current());
-    rec.Commit();
-  };
+  const Tick steps = tb.StepsIn((m.ramp + m.cycles) / m.f);
+  if (steps < 4) r.Fail(m.flat ? "amplitude_m" : "motion", fmt::format("the motion lasts {} steps at {} Hz; it needs at least 4", steps, rate));
+  CharChannels ch;
   auto t0 = std::chrono::steady_clock::now();
-  damper->Reset();
-  Motion m0 = motion(0.0);
-  record(0, m0);
-  std::string reason = "completed";
-  for (Tick k = 1; k <= steps; ++k) {
-    Motion m1 = motion(tb.TimeOf(k));
-    for (int j = 1; j <= substeps; ++j) {
-      damper->Advance(tb.dt() / substeps, Lerp(m0, m1, (j - 1.0) / substeps), Lerp(m0, m1, static_cast<double>(j) / substeps), command);
-    }
-    m0 = m1;
-    record(k, m1);
-    if (!damper->healthy() || !std::isfinite(damper->force())) {
-      reason = "failsafe:nonfinite";
-      break;
-    }
-    if (o.stop_flag && o.stop_flag->load()) {
-      reason = o.stop_flag->load();
-      break;
-    }
-  }
+  const std::string reason = DriveDamper(m, *damper, substeps, tb, steps, o, ch);
   double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  auto peak = [&](int c) { return analysis::PeakAbs(rec.data(c)); };
-  // Energy dissipated over the last full period T: ∫ F v dt over [t_end − T, t_end] by the
-  // trapezoid rule on the recorded power, the partial first interval interpolated linearly (the
-  // window need not start on a sample). Exact to O(h²), spectrally accurate for periodic loops.
-  double work = 0.0;
-  if (reason == "completed" && !is_record) {
-    auto F = rec.data(cf), V = rec.data(cv);
-    const double T = 1.0 / f, dt = tb.dt();
-    const std::size_t n = rec.size();
-    const double start = tb.TimeOf(steps) - T;
-    for (std::size_t k = 1; k < n; ++k) {
-      const double ta = tb.TimeOf(static_cast<Tick>(k - 1)), tb2 = tb.TimeOf(static_cast<Tick>(k));
-      if (tb2 <= start) continue;
-      double pa = F[k - 1] * V[k - 1], pb = F[k] * V[k];
-      double a = ta;
-      if (ta < start) {  // interpolate the power at the window start
-        pa = pa + (pb - pa) * (start - ta) / dt;
-        a = start;
-      }
-      work += 0.5 * (pa + pb) * (tb2 - a);
-    }
-  }
+  auto peak = [&](Recording::Channel c) { return analysis::PeakAbs(ch.rec.data(c)); };
+  const bool energy = reason == "completed" && !m.is_record;
+  const double work = energy ? EnergyOfLastPeriod(ch, tb, steps, m.f) : 0.0;
   RunResult res;
   res.summary = SummaryHeader(s, "characterization");
   auto& j = res.summary;
@@ -225,67 +334,20 @@ RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
   j["duration_s"] = tb.TimeOf(steps);
   j["steps"] = steps;
   j["test"] = {{"damper", model}, {"damper_substeps", substeps}};
-  if (is_record) {
-    j["motion"] = {{"type", "record"}, {"record", rec_file}, {"variable", rec_var}, {"samples", rec_x.size()},
-                   {"record_duration_s", rec_t.back()}, {"max_abs_displacement_m", X}, {"current_A", command}};
-  } else if (flat) {
-    j["motion"] = {{"type", triangular ? "triangular" : "sine"}, {"amplitude_m", X}, {"frequency_hz", f},
-                   {"cycles", cycles}, {"current_A", command}, {"settle_fraction", settle}};
-    j["motion"]["velocity_m_s"] = triangular ? 4.0 * X * f : X * w;
-    if (!triangular) j["motion"]["ramp_cycles"] = ramp;
-  } else {
-    j["motion"] = {{"frequency_hz", f}, {"amplitude_mm", X / units::kMm}, {"velocity_amplitude_mm_s", X * w / units::kMm},
-                   {"cycles", cycles}, {"ramp_cycles", ramp}, {"command", command}};
-  }
-  j["stop"] = {{"reason", reason}, {"time_s", rec.size() ? rec.data(ct).back() : 0.0}};
-  j["peaks"] = {{"damper_force_kN", peak(cf) / units::kKN}, {"damper_force_N", peak(cf)},
-                {"damper_velocity_mm_s", peak(cv) / units::kMm}, {"damper_stroke_mm", peak(cx) / units::kMm}};
-  if (reason == "completed" && !is_record) {
+  j["motion"] = MotionJson(m);
+  j["stop"] = {{"reason", reason}, {"time_s", ch.rec.size() ? ch.rec.data(ch.ct).back() : 0.0}};
+  j["peaks"] = {{"damper_force_kN", peak(ch.cf) / units::kKN}, {"damper_force_N", peak(ch.cf)},
+                {"damper_velocity_mm_s", peak(ch.cv) / units::kMm}, {"damper_stroke_mm", peak(ch.cx) / units::kMm}};
+  if (energy) {
+    const double w = 2 * M_PI * m.f;
     j["energy_per_cycle_J"] = work;
-    if (!triangular) j["equivalent_damping_N_s_per_m"] = work / (M_PI * w * X * X);
+    if (!m.triangular) j["equivalent_damping_N_s_per_m"] = work / (M_PI * w * m.X * m.X);
   }
-  if (is_record) {
-    j["damper"] = {{"model", model}, {"current_A", command}};
-    if (bmm) j["damper"]["temperature_C"] = bmm->temperature_C();
-  } else if (flat) {
-    // Steady force: mean |F| over the constant-velocity parts. Triangular: the samples of each
-    // segment between reversals (t = 0, T/4, 3T/4, ...) after the first settle_fraction of it.
-    // Sine: the samples of the full-amplitude cycles where |v| >= 0.9 of the peak velocity.
-    auto F = rec.data(cf), V = rec.data(cv), Tt = rec.data(ct);
-    double sum = 0, up = 0, down = 0;
-    long n = 0, nu = 0, nd = 0;
-    for (std::size_t k = 1; k < rec.size(); ++k) {
-      const double t = Tt[k];
-      bool use;
-      if (triangular) {
-        // Segment boundaries b_0 = 0, b_m = T/4 + (m − 1) T/2.
-        const double u = (t - 0.25 * period) / (0.5 * period);
-        const double start = u < 0 ? 0.0 : 0.25 * period + std::floor(u) * 0.5 * period;
-        // The last segment ends with the run (a quarter period: the motion stops at x = 0).
-        const double len = std::min(u < 0 ? 0.25 * period : 0.5 * period, tb.TimeOf(steps) - start);
-        use = t - start >= settle * len && t - start < len * (1 - 1e-9);
-      } else {
-        use = t >= t_ramp && std::abs(V[k]) >= 0.9 * X * w;
-      }
-      if (!use) continue;
-      sum += std::abs(F[k]);
-      ++n;
-      if (V[k] > 0) { up += F[k]; ++nu; } else { down -= F[k]; ++nd; }
-    }
-    j["damper"] = {{"model", model}, {"current_A", command},
-                   {"steady_force_N", n ? sum / n : 0.0}, {"steady_samples", n},
-                   {"steady_force_up_N", nu ? up / nu : 0.0}, {"steady_force_down_N", nd ? down / nd : 0.0}};
-    if (bmm) {
-      j["damper"]["temperature_C"] = bmm->temperature_C();
-      const auto set = s.root["damper"]["parameters"].value<std::string>();
-      j["damper"]["parameters"] = set.value_or("seed003_documented");
-      j["damper"]["tau1_Pa"] = bmm->FluidAt(command).tau1;
-    }
-  }
+  if (m.is_record || m.flat) j["damper"] = DamperJson(s, m, model, bmm, ch, tb.TimeOf(steps));
   j["timing"] = {{"wall_s", wall}};
   res.exit_code = reason == "completed" ? 0 : 3;
   // scenario_file added: the other runners record it too.
-  WriteRunFiles(o, rec, {s.name, rate, {{"kind", "characterization"}, {"stop_reason", reason}, {"scenario_file", s.path}}},
+  WriteRunFiles(o, ch.rec, {s.name, rate, {{"kind", "characterization"}, {"stop_reason", reason}, {"scenario_file", s.path}}},
                 res);
   return res;
 }

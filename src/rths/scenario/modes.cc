@@ -406,14 +406,12 @@ int ServeSimApp(const Scenario& s, const LabServeOptions& o, double timeout_s, c
   return kind.simapp(s, o, timeout_s, stop);
 }
 
-int ServeHybridSimApp(const Scenario& s, const LabServeOptions& o, double timeout_s, const std::atomic<bool>* stop) {
-  BuiltTest b = BuildTest(s);
-  if (!b.parts.damper) throw ConfigError::At(s.path, "damper", "", "the scenario has no damper to serve");
-  auto log = [&](const std::string& m) {
-    if (o.log) o.log(m);
-  };
-  lablink::DamperSpecimenOptions so;
-  so.step_s = o.simapp_dt_s;
+namespace {
+
+// The damper command of a SimApp session (so.command, so.command_dof): DOF 2 of the client, the
+// --command, or the passive control case's current; returns where it comes from.
+std::string ChooseSimAppCommand(const Scenario& s, const LabServeOptions& o, const BuiltTest& b,
+                                lablink::DamperSpecimenOptions& so) {
   std::string command_from;
   if (o.simapp_command_dof && !std::isnan(o.simapp_command))
     throw ConfigError("rths lab --simapp: give one of --command A and --command-dof");
@@ -433,6 +431,20 @@ int ServeHybridSimApp(const Scenario& s, const LabServeOptions& o, double timeou
                           "measurements, which a SimApp client does not send; give --command A, set "
                           "control=passive_on or passive_off, or let the client send it as DOF 2 (--command-dof)");
   }
+  return command_from;
+}
+
+}  // namespace
+
+int ServeHybridSimApp(const Scenario& s, const LabServeOptions& o, double timeout_s, const std::atomic<bool>* stop) {
+  BuiltTest b = BuildTest(s);
+  if (!b.parts.damper) throw ConfigError::At(s.path, "damper", "", "the scenario has no damper to serve");
+  auto log = [&](const std::string& m) {
+    if (o.log) o.log(m);
+  };
+  lablink::DamperSpecimenOptions so;
+  so.step_s = o.simapp_dt_s;
+  const std::string command_from = ChooseSimAppCommand(s, o, b, so);
   lablink::SimAppServer server(lablink::ParseEndpoint(o.listen), o.allow_remote);
   if (o.on_listening) o.on_listening(server.port());
   log(std::isnan(so.command)

@@ -85,8 +85,85 @@ RunResult RunScenario(const Scenario& s, const RunOptions& o) {
   return kind.run(s, o);
 }
 
+namespace {
+
+// Mode "lab": the lab side of the test over the lab link (null in the other modes).
+RemoteLab* AttachRemoteLab(hybrid::HybridTest& test, const RunOptions& o, double rate_hz) {
+  if (o.mode != "lab") return nullptr;
+  if (o.lab.empty()) throw ConfigError("--mode lab needs the rig's address: --lab HOST:PORT (the `rths lab --listen` of the same scenario)");
+  auto lab = std::make_unique<RemoteLab>(o.lab, rate_hz, o.link, o.allow_remote);
+  RemoteLab* remote = lab.get();
+  test.SetLab(std::move(lab));
+  return remote;
+}
+
+// The live view's controls: the operator stop and, with a controller, `current_scale` and the
+// controller's live gains (control/controller.h: each declared with its design value as the
+// initial value and bound, so the controller reads it once per Update).
+void DeclareLiveParameters(hybrid::HybridTest& test, runtime::ParameterRegistry& params) {
+  control::Controller* c = test.parts().controller.get();
+  if (!c) return;
+  test.SetCurrentScale(params.Add("current_scale", "1",
+                                  "multiplier on the controller's current command (1: as designed; 0: passive-off)",
+                                  1.0, 0.0, 2.0));
+  for (const control::LiveGain& g : c->live_gains())
+    c->BindGain(g.name, params.Add(g.name, g.unit, g.description, g.design, g.min, g.max));
+}
+
+// summary.json `test` and `excitation`.
+void TestAndExcitationJson(const TestInfo& info, const hybrid::HybridTest& test, nlohmann::json& j) {
+  j["test"] = {{"integrator", info.integrator},
+               {"damper", info.damper},
+               {"actuator", info.actuator},
+               {"compensation", info.compensation},
+               {"damper_substeps", test.parts().damper_substeps},
+               {"interface_scaling",
+                {{"displacement", test.parts().scaling.displacement}, {"force", test.parts().scaling.force}}}};
+  j["excitation"] = {{"source", info.excitation_source},
+                     {"file", info.excitation_file},
+                     {"description", info.excitation_description},
+                     {"pga_g", info.excitation_pga_g},
+                     {"record_dt_s", info.excitation_dt_s},
+                     {"resample", info.resample}};
+}
+
+// summary.json `tracking` of a test with a transfer system: J1..J3, and J4..J9 against the
+// reference run with setup = "sim" (o.reference, not after a signal or an operator stop).
+nlohmann::json HybridTracking(const Scenario& s, const RunOptions& o, const hybrid::HybridTest& test,
+                              const Recording& judged, const hybrid::StopInfo& stop) {
+  std::unique_ptr<hybrid::HybridTest> ref;
+  // A run the operator or a signal cut short gets no reference run: the user wants out.
+  if (o.reference && stop.reason != "signal" && stop.reason != "operator") {
+    Scenario rs = s;
+    ApplyOverride(rs.root, "setup=\"sim\"", s.path);
+    BuiltTest rb = BuildTest(rs);
+    ref = std::make_unique<hybrid::HybridTest>(std::move(rb.parts));
+    ref->WatchStopFlag(o.stop_flag);
+    ref->Run();
+    if (ref->stop().reason == "signal") ref.reset();  // interrupted: no J4–J9
+  }
+  nlohmann::json t;
+  // A test stopped within its first steps has too short a record for the criteria (J1 needs
+  // 51 samples, J1_refined 50 ms); that is reported, never turned into a bad-input error.
+  try {
+    // J4..J9 need the seed-002 layout: three floors, the interface displacement −Gᵀx = x1.
+    const structures::LinearMdof& st = *test.parts().structure;
+    const int floors = st.n();
+    bool floor1_interface = floors == 3;
+    for (int i = 0; floor1_interface && i < floors; ++i)
+      floor1_interface = st.InterfaceDisplacement(Eigen::VectorXd::Unit(floors, i)) == (i == 0 ? 1.0 : 0.0);
+    t = Tracking(judged, ref ? &ref->recording() : nullptr, floor1_interface, test.parts().scaling.displacement,
+                 test.parts().time.dt());
+  } catch (const ConfigError& e) {
+    t = {{"note", std::string("tracking criteria not computed: ") + e.what()}};
+  }
+  if (ref) t["reference_stop"] = std::string(ref->stop().reason);
+  return t;
+}
+
+}  // namespace
+
 RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
-  namespace fs = std::filesystem;
   const TestInfo info = built.info;
   const int floors = built.parts.structure->n();
   const bool has_damper = built.parts.damper != nullptr;
@@ -94,27 +171,9 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
   const auto steps = built.parts.steps;
   hybrid::HybridTest test(std::move(built.parts));
   test.WatchStopFlag(o.stop_flag);
-  RemoteLab* remote = nullptr;
-  if (o.mode == "lab") {
-    if (o.lab.empty()) throw ConfigError("--mode lab needs the rig's address: --lab HOST:PORT (the `rths lab --listen` of the same scenario)");
-    auto lab = std::make_unique<RemoteLab>(o.lab, info.rate_hz, o.link, o.allow_remote);
-    remote = lab.get();
-    test.SetLab(std::move(lab));
-  }
-
-  // The live view's controls: the operator stop and, with a controller, `current_scale` and the
-  // controller's live gains (control/controller.h: each declared with its design value as the
-  // initial value and bound, so the controller reads it once per Update).
+  RemoteLab* remote = AttachRemoteLab(test, o, info.rate_hz);
   runtime::ParameterRegistry params;
-  if (o.live) {
-    if (control::Controller* c = test.parts().controller.get()) {
-      test.SetCurrentScale(params.Add("current_scale", "1",
-                                      "multiplier on the controller's current command (1: as designed; 0: passive-off)",
-                                      1.0, 0.0, 2.0));
-      for (const control::LiveGain& g : c->live_gains())
-        c->BindGain(g.name, params.Add(g.name, g.unit, g.description, g.design, g.min, g.max));
-    }
-  }
+  if (o.live) DeclareLiveParameters(test, params);
 
   auto t0 = std::chrono::steady_clock::now();
   StepLoop loop(o, s, info.rate_hz, test.recording(), o.live ? LiveHooksFor(test, &params) : LiveHooks{});
@@ -132,19 +191,7 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
   j["rate_hz"] = info.rate_hz;
   j["duration_s"] = info.duration_s;
   j["steps"] = steps;
-  j["test"] = {{"integrator", info.integrator},
-               {"damper", info.damper},
-               {"actuator", info.actuator},
-               {"compensation", info.compensation},
-               {"damper_substeps", test.parts().damper_substeps},
-               {"interface_scaling",
-                {{"displacement", test.parts().scaling.displacement}, {"force", test.parts().scaling.force}}}};
-  j["excitation"] = {{"source", info.excitation_source},
-                     {"file", info.excitation_file},
-                     {"description", info.excitation_description},
-                     {"pga_g", info.excitation_pga_g},
-                     {"record_dt_s", info.excitation_dt_s},
-                     {"resample", info.resample}};
+  TestAndExcitationJson(info, test, j);
   j["stop"] = {{"reason", std::string(stop.reason)}, {"time_s", stop.time_s}, {"safe_ramp_s", stop.safe_ramp_s}};
   j["failsafe"] = FailsafeSummary(test.parts().failsafe, test.failsafe_watch());
   if (stop.reason.starts_with("failsafe:")) {
@@ -158,34 +205,7 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
   if (stop.safe_ramp_s > 0) head = test.recording().Head(static_cast<std::size_t>(stop.tick) + 1);
   const Recording& judged = head ? *head : test.recording();
   j["peaks"] = Peaks(judged, floors, has_damper);
-
-  if (has_ts) {
-    std::unique_ptr<hybrid::HybridTest> ref;
-    // A run the operator or a signal cut short gets no reference run: the user wants out.
-    if (o.reference && stop.reason != "signal" && stop.reason != "operator") {
-      Scenario rs = s;
-      ApplyOverride(rs.root, "setup=\"sim\"", s.path);
-      BuiltTest rb = BuildTest(rs);
-      ref = std::make_unique<hybrid::HybridTest>(std::move(rb.parts));
-      ref->WatchStopFlag(o.stop_flag);
-      ref->Run();
-      if (ref->stop().reason == "signal") ref.reset();  // interrupted: no J4–J9
-    }
-    // A test stopped within its first steps has too short a record for the criteria (J1 needs
-    // 51 samples, J1_refined 50 ms); that is reported, never turned into a bad-input error.
-    try {
-      // J4..J9 need the seed-002 layout: three floors, the interface displacement −Gᵀx = x1.
-      const structures::LinearMdof& st = *test.parts().structure;
-      bool floor1_interface = floors == 3;
-      for (int i = 0; floor1_interface && i < floors; ++i)
-        floor1_interface = st.InterfaceDisplacement(Eigen::VectorXd::Unit(floors, i)) == (i == 0 ? 1.0 : 0.0);
-      j["tracking"] = Tracking(judged, ref ? &ref->recording() : nullptr, floor1_interface,
-                               test.parts().scaling.displacement, test.parts().time.dt());
-    } catch (const ConfigError& e) {
-      j["tracking"] = {{"note", std::string("tracking criteria not computed: ") + e.what()}};
-    }
-    if (ref) j["tracking"]["reference_stop"] = std::string(ref->stop().reason);
-  }
+  if (has_ts) j["tracking"] = HybridTracking(s, o, test, judged, stop);
   j["timing"] = {{"wall_s", wall},
                  {"steps_per_s", wall > 0 ? static_cast<double>(test.tick()) / wall : 0.0},
                  {"wall_per_simulated_s", stop.time_s > 0 ? wall / stop.time_s : 0.0}};
