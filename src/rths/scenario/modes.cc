@@ -21,6 +21,7 @@
 #include "rths/runtime/executive.h"
 #include "rths/runtime/journal.h"
 #include "rths/scenario/build.h"
+#include "rths/scenario/kinds.h"
 #include "rths/scenario/run.h"
 
 namespace rths::scenario {
@@ -318,12 +319,15 @@ void StepLoop::FinishJournal(const std::string& stop_reason, bool h5_written) {
 
 namespace {
 
+// The lab side of a test's parts stepped in this process: the actuator, the specimen and the
+// sensors (hybrid::EmulatedLab), with direct coupling starting from the target at t = 0.
 class EmulatedRigHandler final : public lablink::RigHandler {
  public:
-  explicit EmulatedRigHandler(BuiltTest b)
-      : b_(std::move(b)),
-        lab_(b_.parts.time.dt(), b_.parts.damper_substeps, b_.parts.actuator.get(), b_.parts.damper.get(),
-             b_.parts.lvdt.get(), b_.parts.load_cell.get(), b_.parts.specimen_in_actuator) {
+  explicit EmulatedRigHandler(hybrid::TestParts p)
+      : p_(std::move(p)),
+        lab_(p_.time.dt(), p_.damper_substeps, p_.actuator.get(), p_.damper.get(), p_.lvdt.get(), p_.load_cell.get(),
+             p_.specimen_in_actuator) {
+    lab_.SetInitialMotion(hybrid::InitialTarget(p_));
     lab_.Reset();
   }
   void Step(std::uint64_t tick, std::span<const double> cmd, std::span<double> fb) override {
@@ -333,7 +337,7 @@ class EmulatedRigHandler final : public lablink::RigHandler {
   }
 
  private:
-  BuiltTest b_;
+  hybrid::TestParts p_;
   hybrid::EmulatedLab lab_;
 };
 
@@ -354,12 +358,37 @@ void RigPrivileges(const LabServeOptions& o) {
 
 }  // namespace
 
+LabRig PartsLabRig(hybrid::TestParts parts) {
+  LabRig rig;
+  rig.rate_hz = parts.time.rate_hz();
+  rig.layout = HybridLabLayout(rig.rate_hz);
+  rig.handler = std::make_unique<EmulatedRigHandler>(std::move(parts));
+  return rig;
+}
+
+LabRig HybridLabRig(const Scenario& s) { return PartsLabRig(BuildTest(s).parts); }
+
+namespace {
+
+void LogSession(const LabServeOptions& o, int n, double rate, const lablink::LinkStats& st) {
+  if (!o.log) return;
+  o.log(fmt::format("rths lab: session {} ended ({}): {} steps at {} Hz, {} commands received, {} never commanded, "
+                    "{} duplicated, {} reordered, {} corrupt; injected {} drops, {} duplicates, {} reorders, {} stalls",
+                    n + 1, lablink::SessionEndName(st.end), st.steps, rate, st.received, st.lost, st.duplicated,
+                    st.reordered, st.corrupt, st.injected_drops, st.injected_duplicates, st.injected_reorders,
+                    st.injected_stalls));
+}
+
+}  // namespace
+
 int ServeLab(const Scenario& s, const LabServeOptions& o, const std::atomic<bool>* stop) {
-  if (!IsHybridKind(s))
+  const Kind& kind = KindOf(s);
+  if (!kind.lab_rig)
     throw ConfigError::At(s.path, "kind", fmt::format("\"{}\"", s.root["kind"].value_or(std::string())),
-                          "`rths lab` serves the rig of a hybrid-test scenario (one without a kind)");
+                          fmt::format("`rths lab` serves the rig of {}; this kind has no lab side to serve",
+                                      DescribeKinds([](const Kind& k) { return k.lab_rig != nullptr; })));
   // Validate the scenario (and report its errors) before listening.
-  { BuiltTest probe = BuildTest(s); }
+  { LabRig probe = kind.lab_rig(s); }
   lablink::LabServer server(lablink::ParseEndpoint(o.listen), o.allow_remote);
   RigPrivileges(o);
   if (o.on_listening) o.on_listening(server.port());
@@ -367,20 +396,14 @@ int ServeLab(const Scenario& s, const LabServeOptions& o, const std::atomic<bool
     if (stop && stop->load()) break;
     double rate = 0;
     auto make = [&](const lablink::Layout& layout) -> std::unique_ptr<lablink::RigHandler> {
-      BuiltTest b = BuildTest(s);  // a fresh rig (at rest, sensors reseeded) per session
-      const lablink::Layout mine = HybridLabLayout(b.info.rate_hz);
-      std::string diff = lablink::DescribeLayoutDifference(mine, layout);
+      LabRig rig = kind.lab_rig(s);  // a fresh rig (at rest, sensors reseeded) per session
+      std::string diff = lablink::DescribeLayoutDifference(rig.layout, layout);
       if (!diff.empty()) throw std::runtime_error(fmt::format("{}: {}", s.path, diff));
-      rate = b.info.rate_hz;
-      return std::make_unique<EmulatedRigHandler>(std::move(b));
+      rate = rig.rate_hz;
+      return std::move(rig.handler);
     };
     lablink::LinkStats st = server.Serve(make, o.faults, o.idle_timeout_s, stop, o.busy_poll);
-    if (o.log)
-      o.log(fmt::format("rths lab: session {} ended ({}): {} steps at {} Hz, {} commands received, {} never commanded, "
-                        "{} duplicated, {} reordered, {} corrupt; injected {} drops, {} duplicates, {} reorders, {} stalls",
-                        n + 1, lablink::SessionEndName(st.end), st.steps, rate, st.received, st.lost, st.duplicated,
-                        st.reordered, st.corrupt, st.injected_drops, st.injected_duplicates, st.injected_reorders,
-                        st.injected_stalls));
+    LogSession(o, n, rate, st);
     if (st.end == lablink::SessionEnd::kStopped) break;
     if (st.end == lablink::SessionEnd::kIdleTimeout && st.steps == 0 && o.sessions > 0) break;
   }
@@ -388,16 +411,20 @@ int ServeLab(const Scenario& s, const LabServeOptions& o, const std::atomic<bool
 }
 
 int ServeSimApp(const Scenario& s, const LabServeOptions& o, double timeout_s, const std::atomic<bool>* stop) {
-  if (!IsHybridKind(s))
+  const Kind& kind = KindOf(s);
+  if (!kind.simapp)
     throw ConfigError::At(s.path, "kind", fmt::format("\"{}\"", s.root["kind"].value_or(std::string())),
-                          "`rths lab --simapp` serves the damper of a hybrid-test scenario (one without a kind)");
-  BuiltTest b = BuildTest(s);
-  if (!b.parts.damper) throw ConfigError::At(s.path, "damper", "", "the scenario has no damper to serve");
-  auto log = [&](const std::string& m) {
-    if (o.log) o.log(m);
-  };
-  lablink::DamperSpecimenOptions so;
-  so.step_s = o.simapp_dt_s;
+                          fmt::format("`rths lab --simapp` serves the damper of {}; this kind has no SimApp specimen",
+                                      DescribeKinds([](const Kind& k) { return k.simapp != nullptr; })));
+  return kind.simapp(s, o, timeout_s, stop);
+}
+
+namespace {
+
+// The damper command of a SimApp session (so.command, so.command_dof): DOF 2 of the client, the
+// --command, or the passive control case's current; returns where it comes from.
+std::string ChooseSimAppCommand(const Scenario& s, const LabServeOptions& o, const BuiltTest& b,
+                                lablink::DamperSpecimenOptions& so) {
   std::string command_from;
   if (o.simapp_command_dof && !std::isnan(o.simapp_command))
     throw ConfigError("rths lab --simapp: give one of --command A and --command-dof");
@@ -417,6 +444,20 @@ int ServeSimApp(const Scenario& s, const LabServeOptions& o, double timeout_s, c
                           "measurements, which a SimApp client does not send; give --command A, set "
                           "control=passive_on or passive_off, or let the client send it as DOF 2 (--command-dof)");
   }
+  return command_from;
+}
+
+}  // namespace
+
+int ServeHybridSimApp(const Scenario& s, const LabServeOptions& o, double timeout_s, const std::atomic<bool>* stop) {
+  BuiltTest b = BuildTest(s);
+  if (!b.parts.damper) throw ConfigError::At(s.path, "damper", "", "the scenario has no damper to serve");
+  auto log = [&](const std::string& m) {
+    if (o.log) o.log(m);
+  };
+  lablink::DamperSpecimenOptions so;
+  so.step_s = o.simapp_dt_s;
+  const std::string command_from = ChooseSimAppCommand(s, o, b, so);
   lablink::SimAppServer server(lablink::ParseEndpoint(o.listen), o.allow_remote);
   if (o.on_listening) o.on_listening(server.port());
   log(std::isnan(so.command)

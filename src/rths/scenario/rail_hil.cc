@@ -246,6 +246,10 @@ std::unique_ptr<hybrid::SkyhookChain> MakeSkyhookChain(const RailHilSetup& c, do
 
 }  // namespace
 
+// `rths lab` for this kind: the servo motor, the specimen and the load cell (the skyhook chain
+// stays on the model side).
+LabRig RailHilLabRig(const Scenario& s) { return PartsLabRig(ReadRailHil(s).MakeParts().parts); }
+
 RailHilSetup::Built RailHilSetup::MakeParts() const {
   const TimeBase time(rate_hz);
   const double dt = 1.0 / rate_hz;

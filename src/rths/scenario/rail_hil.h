@@ -30,6 +30,7 @@
 #include "rths/hybrid/rail_tracking.h"
 #include "rths/hybrid/semi_active_chain.h"
 #include "rths/structures/rail_vehicle.h"
+#include "rths/scenario/modes.h"
 #include "rths/scenario/run.h"
 #include "rths/scenario/table.h"
 
@@ -74,6 +75,8 @@ struct RailHilSetup {
 
 RailHilSetup ReadRailHil(const Scenario& s);
 RunResult RunRailHil(const Scenario& s, const RunOptions& o);
+// `rths lab` for this kind (Kind::lab_rig): the emulated servo, specimen and load cell.
+LabRig RailHilLabRig(const Scenario& s);
 
 TableResult RunRailHilTable(const std::string& path, const std::vector<Vary>& varies,
                             const std::vector<std::string>& common_overrides, const TableOptions& o);

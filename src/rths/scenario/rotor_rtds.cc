@@ -392,6 +392,10 @@ RotorRtdsSetup::Built RotorRtdsSetup::MakeParts(double a, double b, double extra
   return out;
 }
 
+// `rths lab` for this kind: the rig with its co-simulated specimen, the LVDT and the
+// inertia-compensated load cell (the compensator stays on the model side).
+LabRig RotorRtdsLabRig(const Scenario& s) { return PartsLabRig(ReadRotorRtds(s).MakeParts(0.0, 1.0).parts); }
+
 IdentificationResult IdentifyRig(const RotorRtdsSetup& c) {
   IdentificationResult res;
   identification::SineSweepSpec spec;

@@ -45,6 +45,7 @@
 #include "rths/hybrid/hybrid_test.h"
 #include "rths/hybrid/rotor_substructure.h"
 #include "rths/scenario/blade_config.h"
+#include "rths/scenario/modes.h"
 #include "rths/scenario/run.h"
 
 namespace rths::scenario {
@@ -113,6 +114,9 @@ struct RotorRtdsSetup {
 };
 
 RotorRtdsSetup ReadRotorRtds(const Scenario& s);
+
+// `rths lab` for this kind (Kind::lab_rig): the emulated rig, specimen and sensors.
+LabRig RotorRtdsLabRig(const Scenario& s);
 
 // Step 2: the sweep on the emulated rig loaded by the specimen and the first-order fit.
 IdentificationResult IdentifyRig(const RotorRtdsSetup& setup);
