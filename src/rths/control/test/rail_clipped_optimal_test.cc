@@ -20,6 +20,7 @@
 #include "rths/control/rail_clipped_optimal.h"
 #include "rths/core/error.h"
 #include "rths/core/random.h"
+#include "rths/dampers/hyperbolic_tangent.h"
 #include "rths/excitation/track_irregularity.h"
 #include "rths/structures/rail_vehicle.h"
 #include "test_support.h"
@@ -294,52 +295,195 @@ RunStats RunOnTrack(const std::vector<double>& yr, Law law, double settle_s) {
   return {std::sqrt(sa / n), std::sqrt(sf / n)};
 }
 
+// The two tracks of scenarios/rail_mr_hil.toml: `input = "fra"` (FRA class 5, 150 km/h, 15 Hz,
+// seed 1) and the default `input = "sweep"` (1.5-2 Hz linear sweep of 4 mm over the run,
+// scenario/rail_hil.cc).
+std::vector<double> ShippedTrack(bool fra, double duration) {
+  if (fra) {
+    excitation::TrackIrregularitySpec ts;
+    ts.duration = duration;
+    ts.dt = kDt;
+    return excitation::SynthesizeAlignment(ts).y_r;
+  }
+  std::vector<double> y(static_cast<std::size_t>(std::llround(duration / kDt)) + 1);
+  for (std::size_t i = 0; i < y.size(); ++i) {
+    const double t = kDt * static_cast<double>(i);
+    y[i] = 4e-3 * std::sin(2 * std::numbers::pi * (1.5 * t + 0.5 * (2.0 - 1.5) * t * t / duration));
+  }
+  return y;
+}
+
 // An active (unclipped) LQG, noisy sensors as the rail scenario's, against every passive viscous
-// secondary damper: LQR is optimal among linear state feedbacks and a passive damper
-// F_sd = −c (y_c' − y_f') is one, so it must give a lower carbody acceleration at the force it
-// was designed to spend.
-TEST(RailLqg, ActiveLqgLowersCarbodyAccelerationBelowEveryPassiveDamperOnFraTrack) {
-  excitation::TrackIrregularitySpec ts;  // the rail scenario's FRA defaults
-  ts.duration = 60.0;
-  ts.dt = kDt;
-  const auto track = excitation::SynthesizeAlignment(ts);
+// secondary damper F_sd = −c (y_c' − y_f'), c from 1 kN s/m to 300 kN s/m, and against no damper,
+// on both shipped tracks. (LQR is optimal among linear state feedbacks for its own J and the
+// shaping-filter track; a passive damper is one such feedback, but the assertion is on a_c alone,
+// on the actual records and with the estimator: it can fail.)
+TEST(RailLqg, ActiveLqgLowersCarbodyAccelerationBelowEveryPassiveDamper) {
   constexpr double kSettle = 5.0;
-  double best_passive = 1e9, best_c = 0.0, best_force = 0.0;
-  for (double c = 1e3; c <= 3.01e5; c *= std::sqrt(2.0)) {
-    const RunStats r = RunOnTrack(track.y_r, [c](const structures::RailVehicleLateral& v) {
-      return -c * v.DamperElongationRate();
+  for (bool fra : {true, false}) {
+    const std::vector<double> yr = ShippedTrack(fra, 60.0);
+    double best_passive = 1e9, best_c = 0.0, best_force = 0.0;
+    for (double c = 1e3; c <= 3.01e5; c *= std::sqrt(2.0)) {
+      const RunStats r = RunOnTrack(yr, [c](const structures::RailVehicleLateral& v) {
+        return -c * v.DamperElongationRate();
+      }, kSettle);
+      if (r.acc_rms < best_passive) {
+        best_passive = r.acc_rms;
+        best_c = c;
+        best_force = r.force_rms;
+      }
+    }
+    const RunStats none = RunOnTrack(yr, [](const structures::RailVehicleLateral&) { return 0.0; }, kSettle);
+    const RunStats sky = RunOnTrack(yr, [](const structures::RailVehicleLateral& v) {
+      return -7e4 * v.carbody_velocity();  // seed 003 Eq. (20), ideal velocity
     }, kSettle);
-    if (r.acc_rms < best_passive) {
-      best_passive = r.acc_rms;
-      best_c = c;
-      best_force = r.force_rms;
+    const RailLqgSpec spec = Spec();
+    auto design = std::make_shared<const RailLqgDesign>(DesignRailLqg(spec));
+    RailClippedOptimalController ctl("rail", design, 2.5);
+    NormalSource acc_noise(2), stroke_noise(3);
+    const RunStats lqg = RunOnTrack(yr, [&](const structures::RailVehicleLateral& v) {
+      const double fsd = ctl.DesiredVehicleForce();
+      const double acc = (-spec.vehicle.secondary_stiffness * v.DamperElongation() + fsd) / spec.vehicle.carbody_mass;
+      const std::vector<double> y = {acc + spec.accelerometer_noise * acc_noise.Next(),
+                                     v.DamperElongation() + spec.stroke_noise * stroke_noise.Next(),
+                                     -fsd / spec.force_scale};
+      (void)ctl.Update(y);
+      return fsd;
+    }, kSettle);
+    std::printf("%s, carbody acceleration rms over 55 s: none %.4f, best passive %.4f m/s^2 (c = %.3g N s/m, "
+                "force rms %.0f N), ideal skyhook %.4f (force rms %.0f N), LQG %.4f m/s^2 (force rms %.0f N)\n",
+                fra ? "FRA class-5 track" : "1.5-2 Hz 4 mm sweep", none.acc_rms, best_passive, best_c, best_force,
+                sky.acc_rms, sky.force_rms, lqg.acc_rms, lqg.force_rms);
+    EXPECT_LT(lqg.acc_rms, best_passive) << (fra ? "fra" : "sweep");
+    EXPECT_LT(lqg.acc_rms, none.acc_rms) << (fra ? "fra" : "sweep");
+  }
+}
+
+// The committed 200 kN tanh damper (data/dampers/mr200kn_tanh.toml), read here with a minimal
+// line reader (control_test does not link the scenario loader): the seven polynomials and the
+// [driver] and [integration] numbers.
+dampers::MrTanhParams ReadMr200kN() {
+  const std::string path = std::string(RTHS_SOURCE_DIR) + "/data/dampers/mr200kn_tanh.toml";
+  std::ifstream in(path);
+  EXPECT_TRUE(in.good()) << "missing " << path;
+  dampers::MrTanhParams p;
+  std::map<std::string, dampers::CurrentPolynomial*> poly = {{"k1", &p.k1}, {"c1", &p.c1}, {"k2", &p.k2},
+                                                             {"c2", &p.c2}, {"m", &p.m},   {"f0", &p.f0},
+                                                             {"v0", &p.v0}};
+  std::map<std::string, double*> num = {{"i_max_A", &p.driver.i_max},
+                                        {"supply_V", &p.driver.supply_voltage},
+                                        {"resistance_ohm", &p.driver.resistance},
+                                        {"inductance_H", &p.driver.inductance},
+                                        {"kp_V_per_A", &p.driver.kp},
+                                        {"ki_V_per_As", &p.driver.ki},
+                                        {"field_time_constant_s", &p.driver.field_time_constant},
+                                        {"newton_tolerance", &p.newton_tolerance}};
+  std::string line;
+  int found = 0;
+  while (std::getline(in, line)) {
+    const auto eq = line.find('=');
+    if (line.empty() || line[0] == '#' || eq == std::string::npos) continue;
+    std::string key = line.substr(0, eq);
+    key.erase(key.find_last_not_of(' ') + 1);
+    if (auto it = poly.find(key); it != poly.end()) {
+      const auto lb = line.find('['), rb = line.find(']');
+      std::string list = line.substr(lb + 1, rb - lb - 1);
+      std::replace(list.begin(), list.end(), ',', ' ');
+      std::istringstream ss(list);
+      for (double& a : it->second->a) ss >> a;
+      it->second->monotonicity = line.find("non_increasing") != std::string::npos
+                                     ? dampers::Monotonicity::kNonIncreasing
+                                     : dampers::Monotonicity::kNonDecreasing;
+      ++found;
+    } else if (auto jt = num.find(key); jt != num.end()) {
+      std::istringstream ss(line.substr(eq + 1));
+      ss >> *jt->second;
+      ++found;
+    } else if (key == "substeps" || key == "newton_max_iterations") {
+      std::istringstream ss(line.substr(eq + 1));
+      ss >> (key == "substeps" ? p.substeps : p.newton_max_iterations);
+      ++found;
     }
   }
-  const RunStats none = RunOnTrack(track.y_r, [](const structures::RailVehicleLateral&) { return 0.0; }, kSettle);
-  const RunStats sky = RunOnTrack(track.y_r, [](const structures::RailVehicleLateral& v) {
-    return -7e4 * v.carbody_velocity();  // seed 003 Eq. (20), ideal velocity
-  }, kSettle);
+  EXPECT_EQ(found, 17) << path;
+  return p;
+}
 
-  const RailLqgSpec spec = Spec();
-  auto design = std::make_shared<const RailLqgDesign>(DesignRailLqg(spec));
-  RailClippedOptimalController ctl("rail", design, 2.5);
-  NormalSource acc_noise(2), stroke_noise(3);
-  const RunStats lqg = RunOnTrack(track.y_r, [&](const structures::RailVehicleLateral& v) {
-    const double fsd = ctl.DesiredVehicleForce();
-    const double acc = (-spec.vehicle.secondary_stiffness * v.DamperElongation() + fsd) / spec.vehicle.carbody_mass;
-    const std::vector<double> y = {acc + spec.accelerometer_noise * acc_noise.Next(),
-                                   v.DamperElongation() + spec.stroke_noise * stroke_noise.Next(),
-                                   -fsd / spec.force_scale};
-    (void)ctl.Update(y);
-    return fsd;
-  }, kSettle);
-  std::printf("carbody acceleration rms on the FRA class-5 track (55 s): none %.4f, best passive %.4f m/s^2 "
-              "(c = %.3g N s/m, force rms %.0f N), ideal skyhook %.4f (force rms %.0f N), LQG %.4f m/s^2 "
-              "(force rms %.0f N)\n",
-              none.acc_rms, best_passive, best_c, best_force, sky.acc_rms, sky.force_rms, lqg.acc_rms,
-              lqg.force_rms);
-  EXPECT_LT(lqg.acc_rms, best_passive);
-  EXPECT_LT(lqg.acc_rms, none.acc_rms);
+struct CoupledStats {
+  double acc_rms = 0.0, force_rms = 0.0;  // vehicle side
+  double peak_rod_force = 0.0, peak_rate = 0.0, peak_stroke = 0.0, mean_current = 0.0;  // damper side
+};
+
+// Direct coupling of the vehicle and the 200 kN damper through the derived interface: damper
+// stroke x = s_d (y_c − y_f), carbody force F_sd = −s F_rod (rail_interface.h), the measured force
+// held over the step; `current` gives the coil command from y = [a_c, d, F_rod].
+template <class Current>
+CoupledStats RunCoupled(const std::vector<double>& yr, Current current, double settle_s) {
+  const RailLqgSpec spec;
+  const double s = kRailMr200kNForceScale, sd = kRailMr200kNStrokeScale;
+  structures::RailVehicleLateral veh(spec.vehicle, kDt);
+  dampers::HyperbolicTangentDamper damper(ReadMr200kN());
+  const auto i0 = static_cast<std::size_t>(settle_s / kDt);
+  CoupledStats st;
+  double sa = 0.0, sf = 0.0, si = 0.0;
+  std::size_t n = 0;
+  double f_rod = 0.0;
+  Motion m0{};
+  for (std::size_t k = 0; k + 1 < yr.size(); ++k) {
+    const double fsd = -s * f_rod;
+    const double acc = (-spec.vehicle.secondary_stiffness * veh.DamperElongation() + fsd) / spec.vehicle.carbody_mass;
+    const double i_cmd = current(std::vector<double>{acc, veh.DamperElongation(), f_rod});
+    if (k >= i0) {
+      sa += acc * acc;
+      sf += fsd * fsd;
+      si += i_cmd;
+      ++n;
+      st.peak_rod_force = std::max(st.peak_rod_force, std::abs(f_rod));
+      st.peak_rate = std::max(st.peak_rate, std::abs(m0.v));
+      st.peak_stroke = std::max(st.peak_stroke, std::abs(m0.x));
+    }
+    veh.Step(yr[k], yr[k + 1], fsd, fsd);
+    const Motion m1{sd * veh.DamperElongation(), sd * veh.DamperElongationRate(), 0.0};
+    damper.Advance(kDt, m0, m1, i_cmd);
+    m0 = m1;
+    f_rod = damper.force();
+  }
+  st.acc_rms = std::sqrt(sa / n);
+  st.force_rms = std::sqrt(sf / n);
+  st.mean_current = si / n;
+  return st;
+}
+
+// The pieces of the composition put together with direct coupling on the FRA class-5 track:
+// the derived scales keep the damper in the envelope they were derived for (peak stroke rate and
+// rod force at the rated 225 kN, step 2-3 of the script), and clipped-optimal control beats both
+// passive currents (seed 002: "the passive-on case usually performs very well and semi-active
+// controllers can be judged on their ability to improve performance beyond this case").
+TEST(RailClippedOptimal, DirectCouplingWith200kNDamperBeatsPassiveOffAndOn) {
+  excitation::TrackIrregularitySpec ts;
+  ts.duration = 30.0;
+  const auto track = excitation::SynthesizeAlignment(ts);
+  constexpr double kSettle = 5.0;
+  const CoupledStats off = RunCoupled(track.y_r, [](const std::vector<double>&) { return 0.0; }, kSettle);
+  const CoupledStats on = RunCoupled(track.y_r, [](const std::vector<double>&) { return 2.5; }, kSettle);
+  auto ctl = MakeRailClippedOptimal(Spec());
+  const CoupledStats co = RunCoupled(track.y_r, [&](const std::vector<double>& y) { return ctl->Update(y); }, kSettle);
+  for (const auto& [name, r] : {std::pair{"passive-off", off}, std::pair{"passive-on", on}, std::pair{"clipped-optimal", co}}) {
+    std::printf("%-16s a_c rms %.4f m/s^2, F_sd rms %.0f N | damper: peak |F| %.1f kN, peak rate %.3f m/s, "
+                "peak stroke %.1f mm, mean current %.2f A\n",
+                name, r.acc_rms, r.force_rms, r.peak_rod_force / 1e3, r.peak_rate, r.peak_stroke * 1e3, r.mean_current);
+  }
+  EXPECT_LT(co.acc_rms, off.acc_rms);
+  EXPECT_LT(co.acc_rms, on.acc_rms);
+  for (const CoupledStats& r : {off, on, co}) {
+    // Within the Lehigh rig (scenarios/building_mr_benchmark.toml [lab.lehigh], seed 002):
+    // velocity 1.0 m/s, stroke 292 mm, load cell 534 kN.
+    EXPECT_LT(r.peak_rate, 1.0);
+    EXPECT_LT(r.peak_stroke, 0.292);
+    EXPECT_LT(r.peak_rod_force, 534e3);
+  }
+  // The force scale uses the damper's range: passive-on reaches more than half the rated 225 kN.
+  EXPECT_GT(on.peak_rod_force, 0.5 * 225e3);
 }
 
 }  // namespace
