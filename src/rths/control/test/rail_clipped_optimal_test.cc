@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <map>
 #include <numbers>
@@ -185,6 +186,13 @@ TEST(RailLqg, DefaultsAndGainAgreeWithTheCommittedDerivation) {
   EXPECT_DOUBLE_EQ(m.a_m2_rad_per_m, fra.a_cm2_rad_per_m * 1e-4);
   EXPECT_DOUBLE_EQ(m.omega_c, fra.omega_c);
   EXPECT_DOUBLE_EQ(m.wavelength_max, fra.wavelength_max);
+}
+
+// The committed TOML is the derivation script's output (nobody edited a number by hand).
+TEST(RailLqg, DerivationScriptReproducesTheCommittedToml) {
+  const std::string cmd = "/usr/bin/python3 " + std::string(RTHS_SOURCE_DIR) +
+                          "/scripts/compositions/rail_mr200kn_scales.py --check > /dev/null";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
 }
 
 // One-sided PSD of the shaping filter, G(ω) = W |H(iω)|² / π with H = 1/((s+ω_min)(s+ω_c)),
