@@ -25,7 +25,7 @@ no seed):
       (b) Lehigh velocity 1.0 m/s / peak vehicle stroke rate,
       (c) v_rated / peak vehicle stroke rate, v_rated the stroke rate at which the tanh damper's
           steady force at i_max = 2.5 A reaches its rated ~225 kN (seed 002).
- 3. Force scale s (vehicle force per damper force, hybrid/rail_interface.h: F_sd = -s F_rod):
+ 3. Force scale s (vehicle force per damper force, hybrid/rail_substructure.h: F_sd = -s F_rod):
     the peak force the vehicle's secondary lateral damper must give (3 sigma of the skyhook
     force of step 1) over the damper's steady force at 2.5 A and the peak damper stroke rate
     s_d * 3 sigma(d'). Seed 002 matched its damper to its structure the same way ("scaled down
@@ -252,7 +252,7 @@ def render(d):
         "# tanh MR damper through the Lehigh transfer system, clipped-optimal control (seed 002 Eq. 19-26).",
         "# Written by scripts/compositions/rail_mr200kn_scales.py (its docstring derives every number);",
         "# do not edit by hand: rerun the script. Sides: 'vehicle' = Eq. (19) quantities (F_sd on the",
-        "# carbody, stroke y_c - y_f); 'damper' = the specimen's rod force and stroke (hybrid/rail_interface.h).",
+        "# carbody, stroke y_c - y_f); 'damper' = the specimen's rod force and stroke (hybrid/rail_substructure.h, hybrid/loop_parts.h InterfaceScaling).",
         "",
         "[interface]",
         f"force_scale = {g(d['s_f'])}            # s, vehicle force per damper force (F_sd = -s F_rod): "

@@ -155,7 +155,7 @@ double RailClippedOptimalController::Update(std::span<const double> y) noexcept 
     ++faults_;
     return 0.0;
   }
-  // Damper side: F_rod,d = −F_d / s (rail_interface.h ToDamper).
+  // Damper side: F_rod,d = −F_d / s (hybrid/rail_substructure.h: the carbody feels −s × the rod force; InterfaceScaling::ToSpecimenForce).
   desired_ = gains_.Value(1) * (-DesiredVehicleForce() / design_->force_scale);
   const double command = ClippedOptimalCurrent(desired_, y[2], gains_.Value(0));
   const Eigen::Map<const Eigen::Vector3d> ym(y.data());

@@ -4,11 +4,11 @@
 // semi_active.h, for the composition "seed-003 vehicle + seed-002 200 kN tanh damper through
 // the Lehigh transfer system".
 //
-// Sides and signs (hybrid/rail_interface.h): the design's control input is the VEHICLE-side
+// Sides and signs (hybrid/rail_substructure.h, hybrid/loop_parts.h InterfaceScaling): the design's control input is the VEHICLE-side
 // force F_sd on the carbody (reaction on the frame), Eq. (19); the damper's rod force F_rod
 // (dampers/damper.h: positive resisting the elongation d = y_c − y_f) gives F_sd = −s F_rod with
 // s = force_scale (vehicle force per damper force). desired_force() and the clipping law are on
-// the DAMPER side: F_rod,d = −F_d / s = K ẑ / s (rail_interface.h ToDamper), at specimen scale as
+// the DAMPER side: F_rod,d = −F_d / s = K ẑ / s (hybrid/rail_substructure.h: the carbody feels −s × the rod force; InterfaceScaling::ToSpecimenForce), at specimen scale as
 // controller.h requires.
 //
 // Design model: z = [y_c, y_f, y_w, y_c', y_f', y_w', y_r, η] — Eq. (19) augmented with a

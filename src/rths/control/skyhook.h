@@ -7,7 +7,7 @@
 // F_d is a VEHICLE-SIDE force: the force on the carbody in the convention of seed 003 Eq. (19),
 // and C_sky a vehicle-side gain ("emulating an ideal wall" for the carbody). The damper-side rod
 // force to ask of the specimen (and of an inverse model) is the HIL loop's business
-// (hybrid/rail_hil_test.h: −F_d through the interface scale, F_rod = C_sky ŷ_c' / 6 in the seed);
+// (hybrid/semi_active_chain.h SkyhookChain: −F_d through the interface scale, F_rod = C_sky ŷ_c' / 6 in the seed);
 // this class applies no scale. max_force clamps |F_d|, on the vehicle side too.
 //
 // Velocity estimate with drift control: integrating the measured acceleration a_m = y_c'' + b

@@ -14,7 +14,7 @@
 //
 // The model knows no interface scale: seed 003 Sec. 4.2 scales the measured damper force ×6 "when
 // input to the vehicle lateral model", and that ×6 lives in the HIL loop's interface
-// (hybrid/rail_hil_test.h, RailInterfaceScaling), applied there once in each direction. A damper
+// (hybrid/loop_parts.h InterfaceScaling, applied by the loop once in each direction; the sign in hybrid/rail_substructure.h). A damper
 // object of dampers/damper.h returns the rod force F_rod that resists its elongation; with the
 // elongation d = y_c − y_f (DamperElongation()) the force on the carbody is −F_rod (then scaled).
 //

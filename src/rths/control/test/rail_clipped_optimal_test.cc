@@ -212,7 +212,7 @@ TEST(RailLqg, TrackShapingFilterHasTheFraAlignmentPsd) {
 }
 
 // Seed 002 Eq. (19) on the damper side: i = i_max H((F_d − F) F), H(0) = 0, with F_d = K ẑ_k / s
-// (rail_interface.h ToDamper of the LQR's carbody force −K ẑ_k).
+// (hybrid/rail_substructure.h: ToSpecimenForce of the LQR's carbody force −K ẑ_k).
 TEST(RailClippedOptimal, SwitchingFollowsSeed002Eq19OnTheDamperSide) {
   const RailLqgSpec spec = Spec();
   auto design = std::make_shared<const RailLqgDesign>(DesignRailLqg(spec));
@@ -423,7 +423,7 @@ struct CoupledStats {
 };
 
 // Direct coupling of the vehicle and the 200 kN damper through the derived interface: damper
-// stroke x = s_d (y_c − y_f), carbody force F_sd = −s F_rod (rail_interface.h), the measured force
+// stroke x = s_d (y_c − y_f), carbody force F_sd = −s F_rod (hybrid/rail_substructure.h), the measured force
 // held over the step; `current` gives the coil command from y = [a_c, d, F_rod].
 template <class Current>
 CoupledStats RunCoupled(const std::vector<double>& yr, Current current, double settle_s) {
