@@ -60,7 +60,7 @@
 namespace rths::hybrid {
 
 // The names (and descriptions) the loop's interface channels have in a kind's recording — the
-// signals.h5 contract its users read (docs/signals.md). An empty name is not recorded.
+// signals.h5 contract its users read (docs/scenarios.md, its signals.h5 lists). An empty name is not recorded.
 struct ChannelName {
   std::string name, description;
 };

@@ -210,7 +210,7 @@ std::vector<double> MakeTrack(const RailHilSetup& c, double dt, Tick steps) {
   return track;
 }
 
-// The rail test's names of the loop's interface channels (docs/signals.md).
+// The rail test's names of the loop's interface channels (docs/scenarios.md, its signals.h5 lists).
 hybrid::LoopChannels RailChannels() {
   hybrid::LoopChannels ch;
   ch.target = {"d_target", "damper stroke target y_c - y_f"};

@@ -331,7 +331,7 @@ RotorRtdsSetup ReadRotorRtds(const Scenario& scen) {
 }
 
 namespace {
-// The rotor test's names of the loop's interface channels (docs/signals.md).
+// The rotor test's names of the loop's interface channels (docs/scenarios.md, its signals.h5 lists).
 hybrid::LoopChannels RotorChannels() {
   hybrid::LoopChannels ch;
   ch.target = {"z", "target damper displacement L_D - L_D0 (numerical model)"};

@@ -221,14 +221,20 @@ TEST(RealtimeExecutive, AbortsAfterNConsecutiveOverrunsOrNeverWhenZero) {
   }
 }
 
+// (The overrun abort is off: on a loaded machine consecutive overruns would end the run before
+// the 20 steps the stopper waits for, and the stopper would then wait forever.)
 TEST(RealtimeExecutive, RequestStopFromAnotherThreadEndsTheRun) {
-  RealtimeExecutive ex(Unprivileged(1000));
+  auto o = Unprivileged(1000);
+  o.abort_after_overruns = 0;
+  RealtimeExecutive ex(o);
   std::atomic<std::uint64_t> calls{0};
+  std::atomic<bool> ended{false};
   std::thread stopper([&] {
-    while (calls.load() < 20) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    while (calls.load() < 20 && !ended.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     ex.RequestStop();
   });
   auto report = ex.Run([&] { ++calls; return true; }, 1'000'000);
+  ended.store(true);
   stopper.join();
   EXPECT_TRUE(report.stopped_by_request);
   EXPECT_GE(report.steps, 20u);
