@@ -209,3 +209,23 @@ def test_ctrl_c_stops_a_run_and_raises_keyboard_interrupt():
     rths.run(BUILDING, set=dict(long, duration_s=6.0, **{"excitation.synthetic.duration_s": 6.0}))
     tenth = time.monotonic() - t0
     assert interrupted < 5 * tenth, (interrupted, tenth)  # far less than the 60 s test's ~10 x tenth
+
+
+# Every looped kind runs through rths.run like the building: seed 000's rotor RTDS test and
+# seed 003's rail HIL test (short runs), with the CLI's summary and the kind's own channels.
+@pytest.mark.parametrize("scenario,overrides,channels", [
+    ("rotor_lag_damper_rtds.toml", {"duration_s": 1.5, "identification.duration_s": 5}, ("z", "x", "F_meas", "gamma")),
+    ("rail_mr_hil.toml", {"duration_s": 2, "settle_s": 1}, ("d_target", "d", "f_measured", "f_desired")),
+])
+def test_rotor_and_rail_kinds_run_through_the_module_as_on_the_cli(tmp_path, scenario, overrides, channels):
+    path = os.path.join(os.path.dirname(BUILDING), scenario)
+    r = rths.run(path, set=overrides)
+    cli("run", path, *sets(rths.overrides(overrides)), "--out", str(tmp_path / "cli"), "--quiet")
+    with open(tmp_path / "cli" / "summary.json", encoding="utf-8") as f:
+        expected = json.load(f)
+    drop = ("timing", "overrides")
+    assert {k: v for k, v in r.summary.items() if k not in drop} == {k: v for k, v in expected.items() if k not in drop}
+    n = len(r.signals["t"])
+    assert n == round(r.summary["stop"]["time_s"] * r.summary["rate_hz"]) + 1  # t = 0 and one per step
+    for c in channels:
+        assert r.signals[c].shape == (n,), c
