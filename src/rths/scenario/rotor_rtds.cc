@@ -588,125 +588,132 @@ void ReportCrossing(const CrossingCheck& cc, double predicted_tau, nlohmann::jso
 
 }  // namespace
 
-RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
-  const RotorRtdsSetup c = ReadRotorRtds(s);
-  auto t0 = std::chrono::steady_clock::now();
-  RunResult res;
-  res.summary = SummaryHeader(s, "rotor_rtds", o.mode);
-  nlohmann::json& j = res.summary;
-  j["rate_hz"] = c.rate_hz;
-  j["duration_s"] = c.duration_s;
+namespace {
 
-  // (a) Transfer-system identification (seed 000 Step 2).
-  IdentificationResult id;
-  FirstOrderTs nominal;
-  auto since = [](std::chrono::steady_clock::time_point a) {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - a).count();
-  };
-  auto note = [&](const std::string& m) {
-    if (o.message) o.message(m);
-  };
-  double t_id = 0, t_pred = 0, t_test = 0, t_scan = 0;
-  if (!c.identification_skip) {
-    auto ta = std::chrono::steady_clock::now();
-    id = IdentifyRig(c);
-    t_id = since(ta);
-    note(fmt::format("identified G_n(s) = {:.2f}/(s + {:.2f}), R^2 = {:.5f} ({:.0f} s sweep {}-{} Hz, +-{} mm)",
-                     id.model.gain, id.model.pole, id.r_squared, id.duration_s, id.f0_hz, id.f1_hz, id.amplitude_m / kMm));
-    nominal = id.model;
-    j["identification"] = {{"skipped", false},
-                           {"gain_1_s", id.model.gain},
-                           {"pole_1_s", id.model.pole},
-                           {"r_squared", id.r_squared},
-                           {"rms_error_mm", id.rms_error_m / kMm},
-                           {"equation_error_model", {{"gain_1_s", id.equation_error_model.gain}, {"pole_1_s", id.equation_error_model.pole}}},
-                           {"sweep", {{"f0_hz", id.f0_hz}, {"f1_hz", id.f1_hz}, {"duration_s", id.duration_s},
-                                      {"amplitude_mm", id.amplitude_m / kMm}}},
-                           {"seed_000_eq17", {{"gain_1_s", 166.5}, {"pole_1_s", 169.3}}}};
-    j["identification"]["phase_lead_ms_at_3p5hz_of_inverse"] = CompensatorLead(id.model.pole, id.model.gain) * 1e3;
-  } else {
-    j["identification"] = {{"skipped", true}};
-  }
-  // The compensator: given, given pole with the identified ratio (Eq. 20), or the nominal inverse.
+using Clock = std::chrono::steady_clock;
+using Note = std::function<void(const std::string&)>;
+
+double Since(Clock::time_point a) { return std::chrono::duration<double>(Clock::now() - a).count(); }
+
+// The wall-clock time of each phase of a run (summary.json `timing`).
+struct PhaseTimes {
+  double identification = 0, prediction = 0, test = 0, scan = 0;
+};
+
+// The compensator (s + a)/b of the test (a = 0: none).
+struct CompensatorChoice {
   double a = 0, b = 1;
-  if (c.compensation_model == "first_order_inverse" && c.actuator_model != "none") {
-    if (c.comp_gain && c.comp_pole) {
-      a = *c.comp_pole;
-      b = *c.comp_gain;
-      if (c.identification_skip) nominal = {b, a};
-    } else if (c.comp_pole) {
-      a = *c.comp_pole;
-      b = a * nominal.gain / nominal.pole;
-    } else {
-      a = nominal.pole;
-      b = nominal.gain;
-    }
+};
+
+// What the prediction gives the rest of the run: the critical delay (infinite: stable for all
+// delays) and the crossing frequency ω_c (0 when there is none).
+struct PredictionResult {
+  nlohmann::json json;
+  double critical_delay_s = kInf, crossing_rad_s = 0.0;
+};
+
+// (a) Transfer-system identification (seed 000 Step 2): summary.json `identification`; the
+// identified model (zero when skipped).
+FirstOrderTs IdentifyStep(const RotorRtdsSetup& c, nlohmann::json& j, const Note& note, PhaseTimes& t) {
+  FirstOrderTs nominal;
+  if (c.identification_skip) {
+    j["identification"] = {{"skipped", true}};
+    return nominal;
   }
+  auto ta = Clock::now();
+  const IdentificationResult id = IdentifyRig(c);
+  t.identification = Since(ta);
+  note(fmt::format("identified G_n(s) = {:.2f}/(s + {:.2f}), R^2 = {:.5f} ({:.0f} s sweep {}-{} Hz, +-{} mm)",
+                   id.model.gain, id.model.pole, id.r_squared, id.duration_s, id.f0_hz, id.f1_hz, id.amplitude_m / kMm));
+  nominal = id.model;
+  j["identification"] = {{"skipped", false},
+                         {"gain_1_s", id.model.gain},
+                         {"pole_1_s", id.model.pole},
+                         {"r_squared", id.r_squared},
+                         {"rms_error_mm", id.rms_error_m / kMm},
+                         {"equation_error_model", {{"gain_1_s", id.equation_error_model.gain}, {"pole_1_s", id.equation_error_model.pole}}},
+                         {"sweep", {{"f0_hz", id.f0_hz}, {"f1_hz", id.f1_hz}, {"duration_s", id.duration_s},
+                                    {"amplitude_mm", id.amplitude_m / kMm}}},
+                         {"seed_000_eq17", {{"gain_1_s", 166.5}, {"pole_1_s", 169.3}}}};
+  j["identification"]["phase_lead_ms_at_3p5hz_of_inverse"] = CompensatorLead(id.model.pole, id.model.gain) * 1e3;
+  return nominal;
+}
+
+// The compensator: given (then it is the nominal model when the identification is skipped), given
+// pole with the identified ratio (Eq. 20), or the nominal inverse; none without a transfer system.
+CompensatorChoice ChooseCompensator(const RotorRtdsSetup& c, FirstOrderTs& nominal) {
+  CompensatorChoice k;
+  if (c.compensation_model != "first_order_inverse" || c.actuator_model == "none") return k;
+  if (c.comp_gain && c.comp_pole) {
+    k.a = *c.comp_pole;
+    k.b = *c.comp_gain;
+    if (c.identification_skip) nominal = {k.b, k.a};
+  } else if (c.comp_pole) {
+    k.a = *c.comp_pole;
+    k.b = k.a * nominal.gain / nominal.pole;
+  } else {
+    k.a = nominal.pole;
+    k.b = nominal.gain;
+  }
+  return k;
+}
+
+// summary.json `compensator`: the model, and its phase lead at 3.5 Hz against the nominal inverse.
+nlohmann::json CompensatorJson(const RotorRtdsSetup& c, const CompensatorChoice& k, const FirstOrderTs& nominal) {
   nlohmann::json comp = {{"model", c.actuator_model == "none" ? "none (direct coupling)" : c.compensation_model}};
-  if (a > 0) {
-    const double lead = CompensatorLead(a, b), lead_nom = CompensatorLead(nominal.pole, nominal.gain);
-    comp["gain_1_s"] = b;
-    comp["pole_1_s"] = a;
+  if (k.a > 0) {
+    const double lead = CompensatorLead(k.a, k.b), lead_nom = CompensatorLead(nominal.pole, nominal.gain);
+    comp["gain_1_s"] = k.b;
+    comp["pole_1_s"] = k.a;
     comp["phase_lead_ms_at_3p5hz"] = lead * 1e3;
     comp["nominal_phase_lead_ms_at_3p5hz"] = lead_nom * 1e3;
     comp["residual_delay_ms_vs_nominal"] = (lead_nom - lead) * 1e3;
   }
-  j["compensator"] = comp;
+  return comp;
+}
 
-  // (b) Predicted critical delay (seed 000 Sec. 4, scenario/rotor_stability.h), printed before the
-  // test starts; the quick prediction (no spectral verification unless stability.verify = true).
-  nlohmann::json prediction;
-  double predicted_tau = kInf, crossing_rad_s = 0.0;
-  {
-    auto ta = std::chrono::steady_clock::now();
-    const auto pr = PredictRotorStability(s, /*verify=*/false);
-    t_pred = since(ta);
-    prediction = RotorStabilityJson(pr);
-    predicted_tau = pr.critical_delay_s;
-    if (std::isfinite(predicted_tau)) crossing_rad_s = pr.crossing_frequency_rad_s;
-    note(std::isfinite(predicted_tau)
-             ? fmt::format("predicted critical delay {:.2f} ms (slope {}, mode {}); compensator residual delay {:.2f} ms",
-                           predicted_tau * 1e3, pr.limiting_slope, pr.limiting_mode + 1,
-                           a > 0 ? (CompensatorLead(nominal.pole, nominal.gain) - CompensatorLead(a, b)) * 1e3 : 0.0)
-             : std::string("predicted: stable for all delays"));
-  }
-  j["stability_prediction"] = prediction;
-  if (a > 0) {
-    const double r = ResidualDelayAt(a, b, nominal, crossing_rad_s, c.comp_extra_delay_s);
+// (b) Predicted critical delay (seed 000 Sec. 4, scenario/rotor_stability.h), printed before the
+// test starts; the quick prediction (no spectral verification unless stability.verify = true).
+PredictionResult PredictStep(const Scenario& s, const CompensatorChoice& k, const FirstOrderTs& nominal,
+                             const Note& note, PhaseTimes& t) {
+  PredictionResult out;
+  auto ta = Clock::now();
+  const auto pr = PredictRotorStability(s, /*verify=*/false);
+  t.prediction = Since(ta);
+  out.json = RotorStabilityJson(pr);
+  out.critical_delay_s = pr.critical_delay_s;
+  if (std::isfinite(out.critical_delay_s)) out.crossing_rad_s = pr.crossing_frequency_rad_s;
+  note(std::isfinite(out.critical_delay_s)
+           ? fmt::format("predicted critical delay {:.2f} ms (slope {}, mode {}); compensator residual delay {:.2f} ms",
+                         out.critical_delay_s * 1e3, pr.limiting_slope, pr.limiting_mode + 1,
+                         k.a > 0 ? (CompensatorLead(nominal.pole, nominal.gain) - CompensatorLead(k.a, k.b)) * 1e3 : 0.0)
+           : std::string("predicted: stable for all delays"));
+  return out;
+}
+
+// summary.json `stability_prediction`, the model-based residual delay at the crossing and (b′)
+// the crossing dwell (its time counts to the identification's).
+void CrossingStep(const RotorRtdsSetup& c, const CompensatorChoice& k, const FirstOrderTs& nominal,
+                  const PredictionResult& pr, nlohmann::json& j, const Note& note, PhaseTimes& t) {
+  j["stability_prediction"] = pr.json;
+  if (k.a > 0) {
+    const double r = ResidualDelayAt(k.a, k.b, nominal, pr.crossing_rad_s, c.comp_extra_delay_s);
     j["compensator"]["residual_delay_ms_at_crossing"] = std::isfinite(r) ? nlohmann::json(r * 1e3) : nlohmann::json(nullptr);
   }
   if (c.crossing_check && c.actuator_model != "none") {
-    auto ta = std::chrono::steady_clock::now();
-    const CrossingCheck cc = MeasureCrossing(c, a, b, c.comp_extra_delay_s, crossing_rad_s);
-    t_id += since(ta);
-    ReportCrossing(cc, predicted_tau, j["compensator"], note);
+    auto ta = Clock::now();
+    const CrossingCheck cc = MeasureCrossing(c, k.a, k.b, c.comp_extra_delay_s, pr.crossing_rad_s);
+    t.identification += Since(ta);
+    ReportCrossing(cc, pr.critical_delay_s, j["compensator"], note);
   }
+}
 
-  // (c) The RTDS test.
-  auto t_start = std::chrono::steady_clock::now();
-  RotorRtdsSetup::Built built = c.MakeParts(a, b, c.comp_extra_delay_s);
-  const hybrid::RotorSubstructure& rotor = *built.rotor;
-  hybrid::GammaBlend& blend = *built.blend;
-  hybrid::HybridTest test(std::move(built.parts));
-  test.WatchStopFlag(o.stop_flag);
-  // --mode lab: the rig with its co-simulated specimen, the LVDT and the load cell in `rths lab`
-  // (the identification sweep and the crossing dwell above ran on the emulated rig in process).
-  RemoteLab* remote = ConnectLab(test, o, c.rate_hz);
-  // The live view's controls: the operator stop and `gamma` (null/NaN: follow the γ-ramp).
-  runtime::ParameterRegistry params;
-  if (o.live)
-    blend.SetOverride(params.Add("gamma", "1",
-                                     "γ of the blend F_fb = (1 − γ) F_num + γ F_meas; null follows the scenario's γ-ramp",
-                                     std::nan(""), 0.0, 1.0, /*allow_nan=*/true));
-  // Virtual or realtime (the identification sweep and the prediction above run virtually).
-  StepLoop loop(o, s, c.rate_hz, test.recording(), o.live ? LiveHooksFor(test, &params) : LiveHooks{});
-  loop.Run([&] { return test.Step(); }, [&](const char* why) { test.RequestStop(why); },
-                                     test.capacity(), static_cast<std::uint64_t>(test.parts().steps));
-  if (remote) remote->Close();
+// summary.json `steps`, `test` (what ran), `stop`, `failsafe`, `instability` (after a trip) and
+// `gamma`.
+void TestJson(const RotorRtdsSetup& c, const hybrid::HybridTest& test, const hybrid::RotorSubstructure& rotor,
+              nlohmann::json& j) {
   const hybrid::StopInfo stop = test.stop();
-  t_test = since(t_start);
   const auto& rec = test.recording();
-  const double dt = test.parts().time.dt();
   j["steps"] = test.parts().steps;
   j["test"] = {{"blade", c.blade.source},
                {"forcing", c.blade.forcing == structures::DamperForcing::kExact ? "exact" : "small_angle"},
@@ -726,6 +733,11 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
                                           static_cast<std::size_t>(stop.tick));
   j["gamma"] = {{"start_s", c.gamma.start_s}, {"ramp_s", c.gamma.ramp_s}, {"full_s", c.gamma.full_s()},
                 {"reached_1", stop.time_s >= c.gamma.full_s()}};
+}
+
+// summary.json `envelope`: the rig's utilization over the whole run and over the tracking window
+// (γ = 1 when reached: the seed's Fig. 9 data).
+void EnvelopeJson(const RotorRtdsSetup& c, const hybrid::HybridTest& test, nlohmann::json& j) {
   const auto& es = test.envelope_stats();
   j["envelope"] = {{"force_kN", c.envelope.force_N / kKN},
                    {"velocity_mm_s", c.envelope.velocity_mps / kMm},
@@ -735,28 +747,31 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
                    {"fraction_above_0p75", es.fraction_above_0p75()},
                    {"fraction_above_limit", es.fraction_above_limit()},
                    {"within_limit", es.max_utilization <= c.envelope.limit}};
-  {
-    // The same over the tracking window (γ = 1 when reached: the seed's Fig. 9 data).
-    auto u = Tail(rec, "utilization", TrackingStart(test, c.gamma));
-    double mx = 0;
-    std::size_t n5 = 0, n75 = 0, nl = 0;
-    for (double e : u) {
-      mx = std::max(mx, e);
-      n5 += e > 0.5;
-      n75 += e > 0.75;
-      nl += e > c.envelope.limit;
-    }
-    const double n = u.empty() ? 1.0 : static_cast<double>(u.size());
-    j["envelope"]["window"] = {{"start_s", static_cast<double>(TrackingStart(test, c.gamma)) * dt},
-                               {"max_utilization", mx},
-                               {"fraction_above_0p5", n5 / n},
-                               {"fraction_above_0p75", n75 / n},
-                               {"fraction_above_limit", nl / n},
-                               {"within_limit", mx <= c.envelope.limit}};
+  auto u = Tail(test.recording(), "utilization", TrackingStart(test, c.gamma));
+  double mx = 0;
+  std::size_t n5 = 0, n75 = 0, nl = 0;
+  for (double e : u) {
+    mx = std::max(mx, e);
+    n5 += e > 0.5;
+    n75 += e > 0.75;
+    nl += e > c.envelope.limit;
   }
-  // Tracking over the γ = 1 part (or the whole run when γ = 1 was never reached).
+  const double n = u.empty() ? 1.0 : static_cast<double>(u.size());
+  j["envelope"]["window"] = {{"start_s", static_cast<double>(TrackingStart(test, c.gamma)) * test.parts().time.dt()},
+                             {"max_utilization", mx},
+                             {"fraction_above_0p5", n5 / n},
+                             {"fraction_above_0p75", n75 / n},
+                             {"fraction_above_limit", nl / n},
+                             {"within_limit", mx <= c.envelope.limit}};
+}
+
+// summary.json `tracking`: z − x over the γ = 1 part (or the whole run when γ = 1 was never
+// reached), with the delay of x behind z when there is a transfer system.
+void TrackingJson(const RotorRtdsSetup& c, const hybrid::HybridTest& test, nlohmann::json& j) {
+  const hybrid::StopInfo stop = test.stop();
+  const double dt = test.parts().time.dt();
   const std::size_t i0 = TrackingStart(test, c.gamma);
-  auto z = Tail(rec, "z", i0), x = Tail(rec, "x", i0);
+  auto z = Tail(test.recording(), "z", i0), x = Tail(test.recording(), "x", i0);
   nlohmann::json tr = {{"window_start_s", static_cast<double>(i0) * dt},
                        {"window_end_s", stop.time_s},
                        {"gamma_1_window", stop.time_s >= c.gamma.full_s()},
@@ -772,37 +787,108 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
     }
   }
   j["tracking"] = tr;
+}
+
+// summary.json `peaks` (the whole run) and `damper_force` (the tracking window).
+void ForceJson(const RotorRtdsSetup& c, const hybrid::HybridTest& test, nlohmann::json& j) {
+  const auto& rec = test.recording();
+  const std::size_t i0 = TrackingStart(test, c.gamma);
   auto peak = [&](const char* name) { return analysis::PeakAbs(rec.data(rec.Find(name))); };
   j["peaks"] = {{"z_mm", peak("z") / kMm},          {"x_mm", peak("x") / kMm},
                 {"z_dot_mm_s", peak("z_dot") / kMm}, {"v_mm_s", peak("v") / kMm},
                 {"F_meas_kN", peak("F_meas") / kKN}, {"F_specimen_kN", peak("F_specimen") / kKN},
                 {"F_num_kN", peak("F_num") / kKN},   {"F_fb_kN", peak("F_fb") / kKN}};
-  {
-    auto fs_ = Tail(rec, "F_specimen", i0), fn = Tail(rec, "F_num", i0);
-    auto rms = [](std::span<const double> v) {
-      double q = 0;
-      for (double e : v) q += e * e;
-      return v.empty() ? 0.0 : std::sqrt(q / v.size());
-    };
-    j["damper_force"] = {{"window_start_s", static_cast<double>(i0) * dt},
-                         {"specimen_rms_kN", rms(fs_) / kKN},
-                         {"specimen_peak_kN", analysis::PeakAbs(fs_) / kKN},
-                         {"numerical_rms_kN", rms(fn) / kKN},
-                         {"numerical_peak_kN", analysis::PeakAbs(fn) / kKN},
-                         {"specimen_minus_numerical_rms_kN", Rms(fs_, fn) / kKN}};
-  }
+  auto fs_ = Tail(rec, "F_specimen", i0), fn = Tail(rec, "F_num", i0);
+  auto rms = [](std::span<const double> v) {
+    double q = 0;
+    for (double e : v) q += e * e;
+    return v.empty() ? 0.0 : std::sqrt(q / v.size());
+  };
+  j["damper_force"] = {{"window_start_s", static_cast<double>(i0) * test.parts().time.dt()},
+                       {"specimen_rms_kN", rms(fs_) / kKN},
+                       {"specimen_peak_kN", analysis::PeakAbs(fs_) / kKN},
+                       {"numerical_rms_kN", rms(fn) / kKN},
+                       {"numerical_peak_kN", analysis::PeakAbs(fn) / kKN},
+                       {"specimen_minus_numerical_rms_kN", Rms(fs_, fn) / kKN}};
+}
+
+// scan.csv: one line per point of the Eq. (20) scan.
+void WriteScanCsv(const std::string& out_dir, const CompensatorScan& scan, RunResult& res) {
+  std::string csv = (fs::path(out_dir) / "scan.csv").string();
+  std::ofstream f(csv);
+  f << "a_1_s,b_1_s,extra_delay_ms,lead_ms_at_3p5hz,residual_delay_ms,residual_delay_ms_at_crossing,stop_reason,stop_time_s,"
+       "rms_error_mm\n";
+  for (const auto& p : scan.points)
+    f << fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{:.6g},{:.6g}\n", p.a, p.b, p.extra_delay_s * 1e3,
+                     p.lead_s * 1e3, p.residual_delay_s * 1e3,
+                     std::isfinite(p.residual_delay_crossing_s) ? fmt::format("{:.6g}", p.residual_delay_crossing_s * 1e3) : "",
+                     p.stop_reason, p.stop_time_s, p.rms_error_m / kMm);
+  f.close();
+  if (!f) throw std::runtime_error(fmt::format("{}: error writing the scan", csv));
+  res.files.push_back(csv);
+}
+
+}  // namespace
+
+RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
+  const RotorRtdsSetup c = ReadRotorRtds(s);
+  auto t0 = Clock::now();
+  RunResult res;
+  res.summary = SummaryHeader(s, "rotor_rtds", o.mode);
+  nlohmann::json& j = res.summary;
+  j["rate_hz"] = c.rate_hz;
+  j["duration_s"] = c.duration_s;
+  const Note note = [&](const std::string& m) {
+    if (o.message) o.message(m);
+  };
+  PhaseTimes t;
+  // (a) identification, the compensator, (b) the prediction, (b′) the crossing dwell.
+  FirstOrderTs nominal = IdentifyStep(c, j, note, t);
+  const CompensatorChoice k = ChooseCompensator(c, nominal);
+  j["compensator"] = CompensatorJson(c, k, nominal);
+  const PredictionResult pr = PredictStep(s, k, nominal, note, t);
+  CrossingStep(c, k, nominal, pr, j, note, t);
+
+  // (c) The RTDS test.
+  auto t_start = Clock::now();
+  RotorRtdsSetup::Built built = c.MakeParts(k.a, k.b, c.comp_extra_delay_s);
+  const hybrid::RotorSubstructure& rotor = *built.rotor;
+  hybrid::GammaBlend& blend = *built.blend;
+  hybrid::HybridTest test(std::move(built.parts));
+  test.WatchStopFlag(o.stop_flag);
+  // --mode lab: the rig with its co-simulated specimen, the LVDT and the load cell in `rths lab`
+  // (the identification sweep and the crossing dwell above ran on the emulated rig in process).
+  RemoteLab* remote = ConnectLab(test, o, c.rate_hz);
+  // The live view's controls: the operator stop and `gamma` (null/NaN: follow the γ-ramp).
+  runtime::ParameterRegistry params;
+  if (o.live)
+    blend.SetOverride(params.Add("gamma", "1",
+                                 "γ of the blend F_fb = (1 − γ) F_num + γ F_meas; null follows the scenario's γ-ramp",
+                                 std::nan(""), 0.0, 1.0, /*allow_nan=*/true));
+  // Virtual or realtime (the identification sweep and the prediction above run virtually).
+  StepLoop loop(o, s, c.rate_hz, test.recording(), o.live ? LiveHooksFor(test, &params) : LiveHooks{});
+  loop.Run([&] { return test.Step(); }, [&](const char* why) { test.RequestStop(why); },
+           test.capacity(), static_cast<std::uint64_t>(test.parts().steps));
+  if (remote) remote->Close();
+  const hybrid::StopInfo stop = test.stop();
+  t.test = Since(t_start);
+  TestJson(c, test, rotor, j);
+  EnvelopeJson(c, test, j);
+  TrackingJson(c, test, j);
+  ForceJson(c, test, j);
 
   // The Eq. (20) scan.
   CompensatorScan scan;
   if (c.scan_enabled && stop.reason != "signal") {
-    auto ta = std::chrono::steady_clock::now();
-    scan = ScanCompensator(c, nominal, o.stop_flag, crossing_rad_s);
-    t_scan = since(ta);
-    j["scan"] = ScanJson(scan, predicted_tau);
+    auto ta = Clock::now();
+    scan = ScanCompensator(c, nominal, o.stop_flag, pr.crossing_rad_s);
+    t.scan = Since(ta);
+    j["scan"] = ScanJson(scan, pr.critical_delay_s);
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  j["timing"] = {{"wall_s", wall}, {"identification_s", t_id}, {"prediction_s", t_pred}, {"test_s", t_test},
-                 {"scan_s", t_scan}};
+  const double wall = Since(t0);
+  j["timing"] = {{"wall_s", wall}, {"identification_s", t.identification}, {"prediction_s", t.prediction},
+                 {"test_s", t.test}, {"scan_s", t.scan}};
+  const auto& rec = test.recording();
   j["recording"] = {{"samples", rec.size()}, {"overflows", rec.overflows()}};
   if (remote) j["lab"] = LabJson(remote->client().stats(), o.lab);
   res.exit_code = stop.reason == "completed" ? 0 : 3;
@@ -811,20 +897,7 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
   loop.Report(j, sfi);
   WriteRunFiles(o, rec, sfi, res);
   loop.FinishJournal(std::string(stop.reason), o.write_signals && !o.out_dir.empty());
-  if (!o.out_dir.empty() && c.scan_enabled) {
-    std::string csv = (fs::path(o.out_dir) / "scan.csv").string();
-    std::ofstream f(csv);
-    f << "a_1_s,b_1_s,extra_delay_ms,lead_ms_at_3p5hz,residual_delay_ms,residual_delay_ms_at_crossing,stop_reason,stop_time_s,"
-         "rms_error_mm\n";
-    for (const auto& p : scan.points)
-      f << fmt::format("{:.6g},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{:.6g},{:.6g}\n", p.a, p.b, p.extra_delay_s * 1e3,
-                       p.lead_s * 1e3, p.residual_delay_s * 1e3,
-                       std::isfinite(p.residual_delay_crossing_s) ? fmt::format("{:.6g}", p.residual_delay_crossing_s * 1e3) : "",
-                       p.stop_reason, p.stop_time_s, p.rms_error_m / kMm);
-    f.close();
-    if (!f) throw std::runtime_error(fmt::format("{}: error writing the scan", csv));
-    res.files.push_back(csv);
-  }
+  if (!o.out_dir.empty() && c.scan_enabled) WriteScanCsv(o.out_dir, scan, res);
   return res;
 }
 
