@@ -152,6 +152,99 @@ double ResidualDelayAt(double a, double b, const FirstOrderTs& nominal, double w
   return analysis::ResidualDelay({{1.0, a}, {b}}, {{nominal.gain}, {1.0, nominal.pole}}, w, extra_delay_s);
 }
 
+namespace {
+
+// The Dynacell's auto-tuning on a specimen-free run: a 20 Hz, ±2 mm sine of the piston (32 m/s²
+// peak against the accelerometer noise) for 1 s; least squares (inertia_compensation.h).
+double AutoTunedKlc(const actuators::InertiaCompensationParams& L, double rate_hz) {
+  actuators::InertiaCompensatedLoadCell cell(L);
+  std::vector<double> acc(static_cast<std::size_t>(rate_hz));
+  const double w = 2 * M_PI * 20.0;
+  for (std::size_t k = 0; k < acc.size(); ++k) acc[k] = -2e-3 * w * w * std::sin(w * k / rate_hz);
+  return cell.AutoTune(acc);
+}
+
+// [load_cell] (with the auto-tuned k_lc unless given) and [lvdt].
+void ReadInstrumentKeys(TableReader& r, RotorRtdsSetup& c) {
+  const Scenario& s = c.scenario;
+  auto lc = r.Sub("load_cell");
+  auto& L = c.load_cell;
+  L.compensate = lc.Bool("inertia_compensation", true);
+  // The yoke is the rig's (the first_order_delay stand-in has no mass: the key sets it there).
+  L.yoke_mass = lc.Number("yoke_mass_kg", c.actuator_model == "rig" ? c.rig.yoke_mass_kg : 6.0, 0.0, 1e4);
+  if (c.actuator_model == "rig" && lc.Has("yoke_mass_kg") && L.yoke_mass != c.rig.yoke_mass_kg)
+    lc.Fail("yoke_mass_kg", fmt::format("differs from actuator.yoke_mass_kg = {} (the rig's yoke is the one weighed)", c.rig.yoke_mass_kg));
+  auto klc = lc.OptionalNumber("k_lc_kg", 0.0, 1e4);
+  c.load_cell_autotune = !klc.has_value();
+  L.k_lc = klc.value_or(L.yoke_mass);
+  L.force_sensor.noise_sigma = lc.Number("noise_kN", 0.02, 0.0, 1e4) * kKN;
+  L.force_sensor.adc_bits = static_cast<int>(lc.Integer("bits", 16, 0, 32));
+  L.force_sensor.adc_range = lc.Number("range_kN", 100.0, 1e-3, 1e6) * kKN;  // the ±100 kN Dynacell
+  L.force_sensor.seed = static_cast<std::uint64_t>(lc.Integer("seed", 3, 0, std::numeric_limits<std::int64_t>::max()));
+  L.accelerometer.noise_sigma = lc.Number("accelerometer_noise_m_s2", 0.05, 0.0, 1e4);
+  L.accelerometer.seed = L.force_sensor.seed + 1;
+  L.Validate(s.path, "load_cell");
+  lc.CheckUnknown();
+  if (c.load_cell_autotune) L.k_lc = AutoTunedKlc(L, c.rate_hz);
+  c.load_cell_k_lc = L.k_lc;
+  auto lv = r.Sub("lvdt");
+  c.lvdt.noise_sigma = lv.Number("noise_mm", 0.005, 0.0, 1e3) * kMm;
+  c.lvdt.adc_bits = static_cast<int>(lv.Integer("bits", 16, 0, 32));
+  c.lvdt.adc_range = lv.Number("range_mm", 1.1 * c.stroke_m / kMm, 1e-3, 1e5) * kMm;
+  c.lvdt.seed = static_cast<std::uint64_t>(lv.Integer("seed", 2, 0, std::numeric_limits<std::int64_t>::max()));
+  lv.CheckUnknown();
+}
+
+// [envelope] (the rig's utilization) and [failsafe] (the trips).
+void ReadLimitKeys(TableReader& r, RotorRtdsSetup& c) {
+  auto env = r.Sub("envelope");
+  c.envelope.force_N = env.Number("force_kN", c.force_N / kKN, 1e-3, 1e6) * kKN;
+  c.envelope.velocity_mps = env.Number("velocity_mm_s", c.velocity_mps / kMm, 1e-3, 1e6) * kMm;
+  c.envelope.limit = env.Number("limit", 0.75, 1e-3, 10.0);
+  env.CheckUnknown();
+
+  auto fsr = r.Sub("failsafe");
+  auto& fc = c.failsafe;
+  fc.stroke_m = fsr.Number("stroke_mm", c.stroke_m / kMm, 1e-3, 1e6) * kMm;
+  fc.velocity_mps = fsr.Number("velocity_mm_s", 1.2 * c.velocity_mps / kMm, 1e-3, 1e9) * kMm;
+  fc.force_N = fsr.Number("force_kN", c.force_N / kKN, 1e-3, 1e9) * kKN;
+  fc.response_m = fsr.Number("response_mm", 60.0, 1e-3, 1e9) * kMm;
+  // The rotor's growth-watch defaults (docs/scenarios.md): 0.3 s windows, ×1.3 for 4 windows,
+  // floors 1 mm on z − x and 40 mm on |z|.
+  fc.window_s = 0.3;
+  fc.growth_factor = 1.3;
+  fc.growth_windows = 4;
+  fc.error_floor_m = 1.0 * kMm;
+  fc.response_floor_m = 40.0 * kMm;
+  ReadFailsafeGrowthKeys(fsr, fc);
+  // Tracking and oscillation: the excitation is the periodic rotor forcing RF_i(ψ) (and the
+  // 1/rev cyclic pitch); its highest frequency is that of its highest non-zero harmonic.
+  ReadFailsafeWatchKeys(fsr, fc, HighestForcingHarmonicHz(c.blade.params), c.rate_hz, c.force_N);
+  fsr.CheckUnknown();
+}
+
+// [scan]: the Eq. (20) compensator scan.
+void ReadScanKeys(TableReader& r, RotorRtdsSetup& c) {
+  auto sc = r.Sub("scan");
+  c.scan_enabled = sc.Bool("enabled", false);
+  c.scan_poles = sc.NumberArray("pole_1_s");
+  for (std::size_t i = 0; i < c.scan_poles.size(); ++i)
+    if (!(c.scan_poles[i] > 0) || !std::isfinite(c.scan_poles[i]))
+      sc.Fail("pole_1_s", fmt::format("entry {} = {} must be a finite positive pole (1/s)", i, c.scan_poles[i]));
+  auto delays = sc.NumberArray("extra_delay_ms");
+  for (std::size_t i = 0; i < delays.size(); ++i) {
+    if (!(delays[i] >= 0) || delays[i] > 1e4)
+      sc.Fail("extra_delay_ms", fmt::format("entry {} = {} must be in [0, 10000] ms", i, delays[i]));
+    c.scan_extra_delays.push_back(delays[i] * 1e-3);
+  }
+  c.scan_duration_s = sc.OptionalNumber("duration_s", 1e-3, 36000.0);
+  sc.CheckUnknown();
+  if (c.scan_enabled && c.actuator_model == "none")
+    sc.Fail("enabled", "the compensator scan needs a transfer system (actuator.model != \"none\")");
+}
+
+}  // namespace
+
 RotorRtdsSetup ReadRotorRtds(const Scenario& scen) {
   RotorRtdsSetup c;
   c.scenario = scen;
@@ -250,82 +343,9 @@ RotorRtdsSetup ReadRotorRtds(const Scenario& scen) {
   c.gamma.ramp_s = gm.Number("ramp_s", 5.0, 0.0, 1e6);
   gm.CheckUnknown();
 
-  auto lc = r.Sub("load_cell");
-  auto& L = c.load_cell;
-  L.compensate = lc.Bool("inertia_compensation", true);
-  // The yoke is the rig's (the first_order_delay stand-in has no mass: the key sets it there).
-  L.yoke_mass = lc.Number("yoke_mass_kg", c.actuator_model == "rig" ? c.rig.yoke_mass_kg : 6.0, 0.0, 1e4);
-  if (c.actuator_model == "rig" && lc.Has("yoke_mass_kg") && L.yoke_mass != c.rig.yoke_mass_kg)
-    lc.Fail("yoke_mass_kg", fmt::format("differs from actuator.yoke_mass_kg = {} (the rig's yoke is the one weighed)", c.rig.yoke_mass_kg));
-  auto klc = lc.OptionalNumber("k_lc_kg", 0.0, 1e4);
-  c.load_cell_autotune = !klc.has_value();
-  L.k_lc = klc.value_or(L.yoke_mass);
-  L.force_sensor.noise_sigma = lc.Number("noise_kN", 0.02, 0.0, 1e4) * kKN;
-  L.force_sensor.adc_bits = static_cast<int>(lc.Integer("bits", 16, 0, 32));
-  L.force_sensor.adc_range = lc.Number("range_kN", 100.0, 1e-3, 1e6) * kKN;  // the ±100 kN Dynacell
-  L.force_sensor.seed = static_cast<std::uint64_t>(lc.Integer("seed", 3, 0, std::numeric_limits<std::int64_t>::max()));
-  L.accelerometer.noise_sigma = lc.Number("accelerometer_noise_m_s2", 0.05, 0.0, 1e4);
-  L.accelerometer.seed = L.force_sensor.seed + 1;
-  L.Validate(s.path, "load_cell");
-  lc.CheckUnknown();
-  if (c.load_cell_autotune) {
-    // The Dynacell's auto-tuning on a specimen-free run: a 20 Hz, ±2 mm sine of the piston
-    // (32 m/s² peak against the accelerometer noise) for 1 s; least squares (inertia_compensation.h).
-    actuators::InertiaCompensatedLoadCell cell(L);
-    std::vector<double> acc(static_cast<std::size_t>(c.rate_hz));
-    const double w = 2 * M_PI * 20.0;
-    for (std::size_t k = 0; k < acc.size(); ++k) acc[k] = -2e-3 * w * w * std::sin(w * k / c.rate_hz);
-    L.k_lc = cell.AutoTune(acc);
-  }
-  c.load_cell_k_lc = L.k_lc;
-  auto lv = r.Sub("lvdt");
-  c.lvdt.noise_sigma = lv.Number("noise_mm", 0.005, 0.0, 1e3) * kMm;
-  c.lvdt.adc_bits = static_cast<int>(lv.Integer("bits", 16, 0, 32));
-  c.lvdt.adc_range = lv.Number("range_mm", 1.1 * c.stroke_m / kMm, 1e-3, 1e5) * kMm;
-  c.lvdt.seed = static_cast<std::uint64_t>(lv.Integer("seed", 2, 0, std::numeric_limits<std::int64_t>::max()));
-  lv.CheckUnknown();
-
-  auto env = r.Sub("envelope");
-  c.envelope.force_N = env.Number("force_kN", c.force_N / kKN, 1e-3, 1e6) * kKN;
-  c.envelope.velocity_mps = env.Number("velocity_mm_s", c.velocity_mps / kMm, 1e-3, 1e6) * kMm;
-  c.envelope.limit = env.Number("limit", 0.75, 1e-3, 10.0);
-  env.CheckUnknown();
-
-  auto fsr = r.Sub("failsafe");
-  auto& fc = c.failsafe;
-  fc.stroke_m = fsr.Number("stroke_mm", c.stroke_m / kMm, 1e-3, 1e6) * kMm;
-  fc.velocity_mps = fsr.Number("velocity_mm_s", 1.2 * c.velocity_mps / kMm, 1e-3, 1e9) * kMm;
-  fc.force_N = fsr.Number("force_kN", c.force_N / kKN, 1e-3, 1e9) * kKN;
-  fc.response_m = fsr.Number("response_mm", 60.0, 1e-3, 1e9) * kMm;
-  // The rotor's growth-watch defaults (docs/scenarios.md): 0.3 s windows, ×1.3 for 4 windows,
-  // floors 1 mm on z − x and 40 mm on |z|.
-  fc.window_s = 0.3;
-  fc.growth_factor = 1.3;
-  fc.growth_windows = 4;
-  fc.error_floor_m = 1.0 * kMm;
-  fc.response_floor_m = 40.0 * kMm;
-  ReadFailsafeGrowthKeys(fsr, fc);
-  // Tracking and oscillation: the excitation is the periodic rotor forcing RF_i(ψ) (and the
-  // 1/rev cyclic pitch); its highest frequency is that of its highest non-zero harmonic.
-  ReadFailsafeWatchKeys(fsr, fc, HighestForcingHarmonicHz(c.blade.params), c.rate_hz, c.force_N);
-  fsr.CheckUnknown();
-
-  auto sc = r.Sub("scan");
-  c.scan_enabled = sc.Bool("enabled", false);
-  c.scan_poles = sc.NumberArray("pole_1_s");
-  for (std::size_t i = 0; i < c.scan_poles.size(); ++i)
-    if (!(c.scan_poles[i] > 0) || !std::isfinite(c.scan_poles[i]))
-      sc.Fail("pole_1_s", fmt::format("entry {} = {} must be a finite positive pole (1/s)", i, c.scan_poles[i]));
-  auto delays = sc.NumberArray("extra_delay_ms");
-  for (std::size_t i = 0; i < delays.size(); ++i) {
-    if (!(delays[i] >= 0) || delays[i] > 1e4)
-      sc.Fail("extra_delay_ms", fmt::format("entry {} = {} must be in [0, 10000] ms", i, delays[i]));
-    c.scan_extra_delays.push_back(delays[i] * 1e-3);
-  }
-  c.scan_duration_s = sc.OptionalNumber("duration_s", 1e-3, 36000.0);
-  sc.CheckUnknown();
-  if (c.scan_enabled && c.actuator_model == "none")
-    sc.Fail("enabled", "the compensator scan needs a transfer system (actuator.model != \"none\")");
+  ReadInstrumentKeys(r, c);
+  ReadLimitKeys(r, c);
+  ReadScanKeys(r, c);
   r.CheckUnknown();
   return c;
 }
