@@ -116,7 +116,6 @@ double RotorSteadyState::Opening(double psi) const noexcept {
 }
 
 void RotorSteadyState::StepRotor(std::int64_t step_index, int k) noexcept {
-  using structures::DamperForcing;
   const double t = static_cast<double>(step_index) * dt_;
   const double psi = dpsi_ * k;
   const ModalVector q = z_.head<structures::kBladeModes>();
@@ -125,81 +124,77 @@ void RotorSteadyState::StepRotor(std::int64_t step_index, int k) noexcept {
   blade_.Kinematics(psi, q, qd, kin);
   const double y0 = kin.length - length_ref_, v0 = kin.piston_velocity;
   const double f_now = damper_->force();
-
-  // Record the state at ψ_k: q, piston motion, damper force, opening, one blade's root loads.
-  hist_.q.row(k) = q.transpose();
-  hist_.piston_displacement[k] = y0;
-  hist_.piston_velocity[k] = v0;
-  hist_.damper_force[k] = f_now;
-  hist_.work_equivalent_force[k] = f_bar_;
-  hist_.opening[k] = Opening(psi);
-  {
-    ModalVector qf, acc;
-    if (p_.forcing == DamperForcing::kExact)
-      blade_.ModalForceExact(kin, f_now, qf);
-    else
-      blade_.ModalForceSmallAngle(kin, f_now, qf);
-    blade_.Acceleration(psi, z_, qf, acc);
-    structures::RootLoadVector r, rd;
-    blade_.RootLoads(psi, q, acc, r);
-    switch (p_.hub_damper_load) {
-      case HubDamperLoad::kInternal:
-        rd.setZero();
-        break;
-      case HubDamperLoad::kCouple: {
-        // Net force zero; the moment (E − B) × F_D e of the pair (+F_D e at E, −F_D e at B).
-        const Eigen::Vector3d f = f_now * kin.axis;
-        rd.head<3>().setZero();
-        rd.tail<3>() = (blade_.params().hub_attachment - blade_.params().hinge).cross(f);
-        break;
-      }
-      case HubDamperLoad::kReaction:
-        blade_.DamperHubReaction(kin, f_now, rd);
-        break;
-    }
-    hist_.root_loads.row(k) = (r + rd).transpose();
-  }
-
-  // Blade: one RK4 step of Δt with the damper force f held (projected at each stage).
-  auto blade_step = [&](double f) {
-    ModalState k1, k2, k3, k4, tmp;
-    blade_.Derivative(t, z_, f, p_.forcing, k1);
-    tmp = z_ + 0.5 * dt_ * k1;
-    blade_.Derivative(t + 0.5 * dt_, tmp, f, p_.forcing, k2);
-    tmp = z_ + 0.5 * dt_ * k2;
-    blade_.Derivative(t + 0.5 * dt_, tmp, f, p_.forcing, k3);
-    tmp = z_ + dt_ * k3;
-    blade_.Derivative(t + dt_, tmp, f, p_.forcing, k4);
-    z_ += dt_ / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
-  };
-
-  // Damper over [ψ_k, ψ_k+1] with the piston moving from (y0, v0) to (y1, v1); the command at
-  // each substep's middle azimuth.
-  auto damper_interval = [&](double y1, double v1) {
-    const int nd = p_.damper_substeps;
-    const double dpsi_d = dpsi_ / nd;
-    auto command = [&](int j) {
-      const double x_norm = Opening(psi + (j + 0.5) * dpsi_d);
-      min_opening_rev_ = std::min(min_opening_rev_, x_norm);
-      return p_.epsilon_v * x_norm;
-    };
-    const IntervalForce r = AdvanceInterval(*damper_, dt_, nd, Motion{y0, v0, 0.0},
-                                            Motion{y1, v1, 0.0}, command);
-    peak_force_rev_ = std::max(peak_force_rev_, r.peak);
-    f_bar_ = r.force;
-  };
-
+  RecordAzimuth(k, psi, q, kin, Motion{y0, v0, 0.0}, f_now);
   if (p_.piston_motion == PistonMotion::kHeld) {
-    damper_interval(y0 + v0 * dt_, v0);
-    blade_step(f_bar_);
+    DamperInterval(psi, Motion{y0, v0, 0.0}, Motion{y0 + v0 * dt_, v0, 0.0});
+    BladeStep(t, f_bar_);
   } else {
-    blade_step(f_bar_);
+    BladeStep(t, f_bar_);
     const ModalVector q1 = z_.head<structures::kBladeModes>();
     const ModalVector qd1 = z_.tail<structures::kBladeModes>();
     structures::DamperKinematics kin1;
     blade_.Kinematics(psi + dpsi_, q1, qd1, kin1);
-    damper_interval(kin1.length - length_ref_, kin1.piston_velocity);
+    DamperInterval(psi, Motion{y0, v0, 0.0}, Motion{kin1.length - length_ref_, kin1.piston_velocity, 0.0});
   }
+}
+
+void RotorSteadyState::RecordAzimuth(int k, double psi, const ModalVector& q, const structures::DamperKinematics& kin,
+                                     const Motion& piston, double f_now) noexcept {
+  hist_.q.row(k) = q.transpose();
+  hist_.piston_displacement[k] = piston.x;
+  hist_.piston_velocity[k] = piston.v;
+  hist_.damper_force[k] = f_now;
+  hist_.work_equivalent_force[k] = f_bar_;
+  hist_.opening[k] = Opening(psi);
+  ModalVector qf, acc;
+  if (p_.forcing == structures::DamperForcing::kExact)
+    blade_.ModalForceExact(kin, f_now, qf);
+  else
+    blade_.ModalForceSmallAngle(kin, f_now, qf);
+  blade_.Acceleration(psi, z_, qf, acc);
+  structures::RootLoadVector r, rd;
+  blade_.RootLoads(psi, q, acc, r);
+  switch (p_.hub_damper_load) {
+    case HubDamperLoad::kInternal:
+      rd.setZero();
+      break;
+    case HubDamperLoad::kCouple: {
+      // Net force zero; the moment (E − B) × F_D e of the pair (+F_D e at E, −F_D e at B).
+      const Eigen::Vector3d f = f_now * kin.axis;
+      rd.head<3>().setZero();
+      rd.tail<3>() = (blade_.params().hub_attachment - blade_.params().hinge).cross(f);
+      break;
+    }
+    case HubDamperLoad::kReaction:
+      blade_.DamperHubReaction(kin, f_now, rd);
+      break;
+  }
+  hist_.root_loads.row(k) = (r + rd).transpose();
+}
+
+void RotorSteadyState::BladeStep(double t, double f) noexcept {
+  ModalState k1, k2, k3, k4, tmp;
+  blade_.Derivative(t, z_, f, p_.forcing, k1);
+  tmp = z_ + 0.5 * dt_ * k1;
+  blade_.Derivative(t + 0.5 * dt_, tmp, f, p_.forcing, k2);
+  tmp = z_ + 0.5 * dt_ * k2;
+  blade_.Derivative(t + 0.5 * dt_, tmp, f, p_.forcing, k3);
+  tmp = z_ + dt_ * k3;
+  blade_.Derivative(t + dt_, tmp, f, p_.forcing, k4);
+  z_ += dt_ / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+void RotorSteadyState::DamperInterval(double psi, const Motion& m0, const Motion& m1) noexcept {
+  const int nd = p_.damper_substeps;
+  const double dpsi_d = dpsi_ / nd;
+  auto command = [&](int j) {
+    const double x_norm = Opening(psi + (j + 0.5) * dpsi_d);
+    min_opening_rev_ = std::min(min_opening_rev_, x_norm);
+    return p_.epsilon_v * x_norm;
+  };
+  const IntervalForce r = AdvanceInterval(*damper_, dt_, nd, m0, m1, command);
+  peak_force_rev_ = std::max(peak_force_rev_, r.peak);
+  f_bar_ = r.force;
 }
 
 double RotorSteadyState::PeriodicityResidual(const ModalHistory& now, const ModalHistory& before) {
@@ -231,8 +226,15 @@ void RotorSteadyState::HubLoads() noexcept {
   }
 }
 
+// The vector extrapolation's bookkeeping over one Run (see the header).
+struct RotorSteadyState::Extrapolation {
+  int m = 0, collected = 0;
+  bool accelerate = false, jumped = false;
+  double last_step_norm = INFINITY;
+  ModalState scale;  // [1; 1/Ω]: the rates in the units of the displacements
+};
+
 const RotorSteadyState::Result& RotorSteadyState::Run(const ModalState* z0) noexcept {
-  const int n = p_.rotor_steps_per_rev;
   result_ = Result{};
   z_ = z0 ? *z0 : ModalState::Zero();
   damper_->Reset();
@@ -242,71 +244,32 @@ const RotorSteadyState::Result& RotorSteadyState::Run(const ModalState* z0) noex
   result_.feasible = result_.min_opening_analytic >= p_.x_v_min;
   std::int64_t step = 0;
   // Vector extrapolation (RRE) of the revolution-start states: see the header.
-  const int m = p_.extrapolation_revolutions;
-  int collected = 0;
-  bool jumped = false, accelerate = m > 0;
-  double last_step_norm = INFINITY;
-  Eigen::Matrix<double, 2 * structures::kBladeModes, 1> scale;
-  scale << Eigen::Matrix<double, structures::kBladeModes, 1>::Ones(),
+  Extrapolation x;
+  x.m = p_.extrapolation_revolutions;
+  x.accelerate = x.m > 0;
+  x.scale << Eigen::Matrix<double, structures::kBladeModes, 1>::Ones(),
       Eigen::Matrix<double, structures::kBladeModes, 1>::Constant(1.0 / omega_);
-  auto scaled = [&](const ModalState& z) -> ModalState { return z.cwiseProduct(scale); };
-  if (accelerate) xs_.col(collected++) = scaled(z_);
+  if (x.accelerate) xs_.col(x.collected++) = z_.cwiseProduct(x.scale);
   for (int rev = 1; rev <= p_.max_revolutions; ++rev) {
     peak_force_rev_ = 0;
     min_opening_rev_ = INFINITY;
-    for (int k = 0; k < n; ++k, ++step) {
-      StepRotor(step, k);
-      if (!damper_->healthy() || !z_.allFinite() || !std::isfinite(f_bar_)) {
-        result_.healthy = false;
-        result_.revolutions = rev;
-        result_.residual = INFINITY;
-        return result_;
-      }
+    if (!Revolution(step)) {
+      result_.healthy = false;
+      result_.revolutions = rev;
+      result_.residual = INFINITY;
+      return result_;
     }
     result_.revolutions = rev;
     // Eq. (14) between two revolutions of one trajectory (not across an extrapolation jump).
-    result_.residual = (rev >= 2 && !jumped) ? PeriodicityResidual(hist_.q, q_prev_) : INFINITY;
+    result_.residual = (rev >= 2 && !x.jumped) ? PeriodicityResidual(hist_.q, q_prev_) : INFINITY;
     q_prev_ = hist_.q;
-    jumped = false;
+    x.jumped = false;
     if (result_.residual <= p_.periodicity_threshold) {
       result_.converged = true;
       break;
     }
     if (stop_ && stop_->load()) break;
-    if (accelerate) {
-      xs_.col(collected++) = scaled(z_);
-      if (collected == m + 2) {
-        // RRE: γ minimizing |Σ γ_i Δx_i| with Σ γ_i = 1; the new start state Σ γ_i x_i.
-        const int c = m + 1;
-        Eigen::Matrix<double, 2 * structures::kBladeModes, kMaxExtrapolation + 1> u;
-        u.setZero();
-        for (int i = 0; i < c; ++i) u.col(i) = xs_.col(i + 1) - xs_.col(i);
-        const double step_norm = u.col(c - 1).norm();
-        if (step_norm > last_step_norm) {
-          accelerate = false;  // the previous jump did not help: plain iteration from here on
-        } else {
-          Eigen::Matrix<double, kMaxExtrapolation + 1, kMaxExtrapolation + 1> g =
-              Eigen::Matrix<double, kMaxExtrapolation + 1, kMaxExtrapolation + 1>::Identity();
-          g.topLeftCorner(c, c) = u.leftCols(c).transpose() * u.leftCols(c);
-          const double ridge = 1e-14 * g.topLeftCorner(c, c).trace() + 1e-300;
-          for (int i = 0; i < c; ++i) g(i, i) += ridge;
-          Eigen::Matrix<double, kMaxExtrapolation + 1, 1> ones = Eigen::Matrix<double, kMaxExtrapolation + 1, 1>::Zero();
-          ones.head(c).setOnes();
-          Eigen::Matrix<double, kMaxExtrapolation + 1, 1> y = g.ldlt().solve(ones);
-          const double sum = y.head(c).sum();
-          if (std::isfinite(sum) && sum != 0) {
-            ModalState x = ModalState::Zero();
-            for (int i = 0; i < c; ++i) x += (y(i) / sum) * xs_.col(i);
-            z_ = x.cwiseQuotient(scale);
-            jumped = true;
-            ++result_.extrapolations;
-          }
-          last_step_norm = step_norm;
-        }
-        collected = 0;
-        if (accelerate) xs_.col(collected++) = scaled(z_);
-      }
-    }
+    if (x.accelerate) CollectRevolutionStart(x);
   }
   result_.peak_force = peak_force_rev_;
   result_.min_opening = min_opening_rev_;
@@ -315,6 +278,52 @@ const RotorSteadyState::Result& RotorSteadyState::Run(const ModalState* z0) noex
   result_.peak_piston_velocity = pv;
   HubLoads();
   return result_;
+}
+
+bool RotorSteadyState::Revolution(std::int64_t& step) noexcept {
+  for (int k = 0; k < p_.rotor_steps_per_rev; ++k, ++step) {
+    StepRotor(step, k);
+    if (!damper_->healthy() || !z_.allFinite() || !std::isfinite(f_bar_)) return false;
+  }
+  return true;
+}
+
+void RotorSteadyState::CollectRevolutionStart(Extrapolation& x) noexcept {
+  xs_.col(x.collected++) = z_.cwiseProduct(x.scale);
+  if (x.collected != x.m + 2) return;
+  Extrapolate(x);
+  x.collected = 0;
+  if (x.accelerate) xs_.col(x.collected++) = z_.cwiseProduct(x.scale);
+}
+
+void RotorSteadyState::Extrapolate(Extrapolation& x) noexcept {
+  // RRE: γ minimizing |Σ γ_i Δx_i| with Σ γ_i = 1; the new start state Σ γ_i x_i.
+  const int c = x.m + 1;
+  Eigen::Matrix<double, 2 * structures::kBladeModes, kMaxExtrapolation + 1> u;
+  u.setZero();
+  for (int i = 0; i < c; ++i) u.col(i) = xs_.col(i + 1) - xs_.col(i);
+  const double step_norm = u.col(c - 1).norm();
+  if (step_norm > x.last_step_norm) {
+    x.accelerate = false;  // the previous jump did not help: plain iteration from here on
+    return;
+  }
+  Eigen::Matrix<double, kMaxExtrapolation + 1, kMaxExtrapolation + 1> g =
+      Eigen::Matrix<double, kMaxExtrapolation + 1, kMaxExtrapolation + 1>::Identity();
+  g.topLeftCorner(c, c) = u.leftCols(c).transpose() * u.leftCols(c);
+  const double ridge = 1e-14 * g.topLeftCorner(c, c).trace() + 1e-300;
+  for (int i = 0; i < c; ++i) g(i, i) += ridge;
+  Eigen::Matrix<double, kMaxExtrapolation + 1, 1> ones = Eigen::Matrix<double, kMaxExtrapolation + 1, 1>::Zero();
+  ones.head(c).setOnes();
+  Eigen::Matrix<double, kMaxExtrapolation + 1, 1> y = g.ldlt().solve(ones);
+  const double sum = y.head(c).sum();
+  if (std::isfinite(sum) && sum != 0) {
+    ModalState z = ModalState::Zero();
+    for (int i = 0; i < c; ++i) z += (y(i) / sum) * xs_.col(i);
+    z_ = z.cwiseQuotient(x.scale);
+    x.jumped = true;
+    ++result_.extrapolations;
+  }
+  x.last_step_norm = step_norm;
 }
 
 Harmonic RotorSteadyState::HubHarmonic(int load, int n) const {

@@ -229,7 +229,24 @@ class RotorSteadyState {
   static double PeriodicityResidual(const ModalHistory& now, const ModalHistory& before);
 
  private:
+  struct Extrapolation;  // the RRE's bookkeeping over one Run (rotor_steady_state.cc)
+
+  // One rotor step ψ_k → ψ_k+1: records the state at ψ_k, then the damper over the interval and
+  // the blade's RK4 step, in the order piston_motion says.
   void StepRotor(std::int64_t step_index, int k) noexcept;
+  // The history at ψ_k: q, piston motion, damper force, opening, one blade's root loads.
+  void RecordAzimuth(int k, double psi, const structures::ModalVector& q, const structures::DamperKinematics& kin,
+                     const Motion& piston, double f_now) noexcept;
+  // Blade: one RK4 step of Δt from t with the damper force f held (projected at each stage).
+  void BladeStep(double t, double f) noexcept;
+  // Damper over [ψ_k, ψ_k+1] with the piston moving from m0 to m1; the command at each substep's
+  // middle azimuth. Sets f_bar_ and the revolution's peak force and least opening.
+  void DamperInterval(double psi, const Motion& m0, const Motion& m1) noexcept;
+  // One revolution of rotor steps (step counts on); false at the first unhealthy step.
+  bool Revolution(std::int64_t& step) noexcept;
+  // The revolution-start state into the RRE's set; with m + 2 of them, the extrapolation jump.
+  void CollectRevolutionStart(Extrapolation& x) noexcept;
+  void Extrapolate(Extrapolation& x) noexcept;
   double Opening(double psi) const noexcept;
   void HubLoads() noexcept;
 
