@@ -45,6 +45,7 @@
 #include "rths/hybrid/hybrid_test.h"
 #include "rths/hybrid/rotor_substructure.h"
 #include "rths/scenario/blade_config.h"
+#include "rths/scenario/kinds.h"
 #include "rths/scenario/modes.h"
 #include "rths/scenario/run.h"
 
@@ -178,5 +179,12 @@ double ResidualDelayAt(double a, double b, const FirstOrderTs& nominal, double o
 double CompensatorLead(double a, double b, double f_hz = 3.5);
 
 RunResult RunRotorRtds(const Scenario& s, const RunOptions& o);
+
+// The kind's entry in the registry (scenario/kinds.h) besides RunRotorRtds and RotorRtdsLabRig:
+// its `rths table` columns, what `rths run` prints of its summary.json, and the check of every
+// key (ReadRotorRtds; throws ConfigError).
+std::vector<TableColumn> RotorRtdsColumns();
+std::string FormatRotorRtdsSummary(const nlohmann::json& summary);
+void ValidateRotorRtds(const Scenario& s);
 
 }  // namespace rths::scenario
