@@ -18,7 +18,11 @@
 #include "rths/excitation/record_reader.h"
 #include "rths/matlab/mat_file.h"
 #include "rths/runtime/signal_files.h"
+#include "rths/hybrid/hybrid_test.h"
+#include "rths/hybrid/prescribed_motion.h"
+#include "rths/runtime/parameters.h"
 #include "rths/scenario/build.h"
+#include "rths/scenario/modes.h"
 #include "rths/scenario/table_reader.h"
 
 namespace rths::scenario {
@@ -130,92 +134,39 @@ CharMotion ReadMotion(const Scenario& s, TableReader& r) {
   return m;
 }
 
-// The imposed motion at time t.
-Motion MotionAt(const CharMotion& m, double t) {
-  if (m.is_record) {
-    const auto& rt = m.rec_t;
-    const auto& rx = m.rec_x;
-    const auto it = std::upper_bound(rt.begin(), rt.end(), t);
-    const std::size_t b = std::clamp<std::size_t>(static_cast<std::size_t>(it - rt.begin()), 1, rt.size() - 1);
-    const double h = rt[b] - rt[b - 1], v = (rx[b] - rx[b - 1]) / h;
-    const double s01 = std::clamp((t - rt[b - 1]) / h, 0.0, 1.0);
-    return Motion{rx[b - 1] + s01 * (rx[b] - rx[b - 1]), v, 0.0};
-  }
-  const double f = m.f, X = m.X;
-  if (m.triangular) {
-    // x = X tri(t/T): 0 → X over T/4, → −X at 3T/4, → 0 at T; v = ±4 X f.
-    const double ph = t * f - std::floor(t * f);
-    const double v = 4.0 * X * f;
-    if (ph < 0.25) return Motion{4.0 * X * ph, v, 0.0};
-    if (ph < 0.75) return Motion{X * (2.0 - 4.0 * ph), -v, 0.0};
-    return Motion{X * (4.0 * ph - 4.0), v, 0.0};
-  }
-  // amplitude taper a(t) = (1 − cos(π t / t_ramp))/2 during the ramp, 1 after.
-  const double w = 2 * M_PI * f, t_ramp = m.ramp / f;
-  double a = 1.0, da = 0.0;
-  if (t < t_ramp) {
-    a = 0.5 * (1 - std::cos(M_PI * t / t_ramp));
-    da = 0.5 * M_PI / t_ramp * std::sin(M_PI * t / t_ramp);
-  }
-  return Motion{a * X * std::sin(w * t), X * (da * std::sin(w * t) + a * w * std::cos(w * t)), 0.0};
+// The prescribed motion of the loop's substructure (hybrid/prescribed_motion.h).
+hybrid::MotionProfile ProfileOf(const CharMotion& m) {
+  hybrid::MotionProfile p;
+  p.shape = m.is_record ? hybrid::MotionProfile::Shape::kRecord
+            : m.triangular ? hybrid::MotionProfile::Shape::kTriangular
+                           : hybrid::MotionProfile::Shape::kSine;
+  p.frequency_hz = m.f;
+  p.amplitude_m = m.X;
+  p.ramp_cycles = m.ramp;
+  p.record_t_s = m.rec_t;
+  p.record_x_m = m.rec_x;
+  return p;
 }
 
-// The recorded channels of the test.
-struct CharChannels {
-  Recording rec;
-  Recording::Channel ct, cx, cv, cf, cm, ci, cc;
-  CharChannels() {
-    ct = rec.Add("t", "s", "time");
-    cx = rec.Add("xm", "m", "imposed damper displacement");
-    cv = rec.Add("vm", "m/s", "imposed damper velocity");
-    cf = rec.Add("fd", "N", "damper force");
-    cm = rec.Add("fm", "N", "measured damper force");
-    ci = rec.Add("i_cmd", "A", "damper command");
-    cc = rec.Add("i_coil", "A", "damper coil current");
-  }
-};
-
-// Drives the damper through the motion for `steps` steps, its substeps on the interpolated
-// motion; returns the stop reason.
-std::string DriveDamper(const CharMotion& m, dampers::Damper& damper, int substeps, const TimeBase& tb, Tick steps,
-                        const RunOptions& o, CharChannels& ch) {
-  Recording& rec = ch.rec;
-  rec.Reserve(static_cast<std::size_t>(steps + 1));
-  auto record = [&](Tick k, const Motion& mo) {
-    rec.Set(ch.ct, tb.TimeOf(k));
-    rec.Set(ch.cx, mo.x);
-    rec.Set(ch.cv, mo.v);
-    rec.Set(ch.cf, damper.force());
-    rec.Set(ch.cm, damper.force());
-    rec.Set(ch.ci, m.command);
-    rec.Set(ch.cc, damper.current());
-    rec.Commit();
-  };
-  damper.Reset();
-  Motion m0 = MotionAt(m, 0.0);
-  record(0, m0);
-  for (Tick k = 1; k <= steps; ++k) {
-    Motion m1 = MotionAt(m, tb.TimeOf(k));
-    for (int j = 1; j <= substeps; ++j) {
-      damper.Advance(tb.dt() / substeps, Lerp(m0, m1, (j - 1.0) / substeps), Lerp(m0, m1, static_cast<double>(j) / substeps),
-                     m.command);
-    }
-    m0 = m1;
-    record(k, m1);
-    if (!damper.healthy() || !std::isfinite(damper.force())) return "failsafe:nonfinite";
-    if (o.stop_flag && o.stop_flag->load()) return o.stop_flag->load();
-  }
-  return "completed";
+// The recorded channels (signals.h5): t, the imposed motion xm, vm (the substructure's), the
+// damper force fd, the measured force fm, the coil current i_coil (the loop's) and the held
+// command i_cmd (the chain's).
+hybrid::LoopChannels CharacterizationChannels() {
+  hybrid::LoopChannels c;
+  c.target = c.command = c.measured = c.velocity = c.safe_ramp = {};
+  c.force_true = {"fd", "damper force"};
+  c.force_measured = {"fm", "measured damper force"};
+  c.coil_current = {"i_coil", "damper coil current"};
+  return c;
 }
 
 // Energy dissipated over the last full period T: ∫ F v dt over [t_end − T, t_end] by the
 // trapezoid rule on the recorded power, the partial first interval interpolated linearly (the
 // window need not start on a sample). Exact to O(h²), spectrally accurate for periodic loops.
-double EnergyOfLastPeriod(const CharChannels& ch, const TimeBase& tb, Tick steps, double f) {
+double EnergyOfLastPeriod(std::span<const double> F, std::span<const double> V, const TimeBase& tb, Tick steps, double f) {
   double work = 0.0;
-  auto F = ch.rec.data(ch.cf), V = ch.rec.data(ch.cv);
   const double T = 1.0 / f, dt = tb.dt();
-  const std::size_t n = ch.rec.size();
+  const std::size_t n = F.size();
   const double start = tb.TimeOf(steps) - T;
   for (std::size_t k = 1; k < n; ++k) {
     const double ta = tb.TimeOf(static_cast<Tick>(k - 1)), tb2 = tb.TimeOf(static_cast<Tick>(k));
@@ -250,12 +201,12 @@ nlohmann::json MotionJson(const CharMotion& m) {
 // Steady force: mean |F| over the constant-velocity parts. Triangular: the samples of each
 // segment between reversals (t = 0, T/4, 3T/4, ...) after the first settle_fraction of it.
 // Sine: the samples of the full-amplitude cycles where |v| >= 0.9 of the peak velocity.
-nlohmann::json SteadyForceJson(const CharMotion& m, const CharChannels& ch, double t_end) {
+nlohmann::json SteadyForceJson(const CharMotion& m, const Recording& rec, double t_end) {
   const double period = 1.0 / m.f, t_ramp = m.ramp / m.f, w = 2 * M_PI * m.f;
-  auto F = ch.rec.data(ch.cf), V = ch.rec.data(ch.cv), Tt = ch.rec.data(ch.ct);
+  auto F = rec.data(rec.Find("fd")), V = rec.data(rec.Find("vm")), Tt = rec.data(rec.Find("t"));
   double sum = 0, up = 0, down = 0;
   long n = 0, nu = 0, nd = 0;
-  for (std::size_t k = 1; k < ch.rec.size(); ++k) {
+  for (std::size_t k = 1; k < rec.size(); ++k) {
     const double t = Tt[k];
     bool use;
     if (m.triangular) {
@@ -280,13 +231,13 @@ nlohmann::json SteadyForceJson(const CharMotion& m, const CharChannels& ch, doub
 // summary.json `damper`: the model and command; for the top-level layout the steady forces; for
 // the BMM its temperature (and, top-level, its parameter set and yield stress).
 nlohmann::json DamperJson(const Scenario& s, const CharMotion& m, const std::string& model, dampers::BmmDamper* bmm,
-                          const CharChannels& ch, double t_end) {
+                          const Recording& rec, double t_end) {
   nlohmann::json d = {{"model", model}, {"current_A", m.command}};
   if (m.is_record) {
     if (bmm) d["temperature_C"] = bmm->temperature_C();
     return d;
   }
-  d.update(SteadyForceJson(m, ch, t_end));
+  d.update(SteadyForceJson(m, rec, t_end));
   if (bmm) {
     d["temperature_C"] = bmm->temperature_C();
     const auto set = s.root["damper"]["parameters"].value<std::string>();
@@ -296,61 +247,131 @@ nlohmann::json DamperJson(const Scenario& s, const CharMotion& m, const std::str
   return d;
 }
 
-}  // namespace
+// What the scenario asks for, every key read (throws ConfigError).
+struct CharSetup {
+  const Scenario* scenario = nullptr;
+  double rate = 1000.0;
+  CharMotion m;
+  std::string model;
+  int substeps = 1;
+  Tick steps = 0;
+};
 
-RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
+CharSetup ReadCharacterization(const Scenario& s) {
   TableReader r(&s.root, s.path, "");
   r.String("name", "");
   r.String("description", "");
   r.String("kind", "characterization", {"characterization"});
-  const double rate = r.Number("rate_hz", 1000.0, 10.0, 1e6);
-  const CharMotion m = ReadMotion(s, r);
-  std::string model;
-  int substeps = 1;
+  CharSetup c;
+  c.scenario = &s;
+  c.rate = r.Number("rate_hz", 1000.0, 10.0, 1e6);
+  c.m = ReadMotion(s, r);
   const bool damper_temperature = r.Sub("damper").Has("temperature_C");
-  auto damper = BuildDamper(s, r.Sub("damper"), &model, &substeps);
+  auto damper = BuildDamper(s, r.Sub("damper"), &c.model, &c.substeps);
   r.CheckUnknown();
-  auto* bmm = dynamic_cast<dampers::BmmDamper*>(damper.get());
-  if (m.temperature) {
-    if (!bmm) r.Fail("temperature_C", fmt::format("needs damper.model = \"bmm\" (model \"{}\" has no temperature)", model));
+  if (c.m.temperature) {
+    if (!dynamic_cast<dampers::BmmDamper*>(damper.get()))
+      r.Fail("temperature_C", fmt::format("needs damper.model = \"bmm\" (model \"{}\" has no temperature)", c.model));
     if (damper_temperature) r.Fail("temperature_C", "is also given as damper.temperature_C; give it once");
-    bmm->set_temperature_C(*m.temperature);
   }
+  const TimeBase tb(c.rate);
+  c.steps = tb.StepsIn((c.m.ramp + c.m.cycles) / c.m.f);
+  if (c.steps < 4)
+    r.Fail(c.m.flat ? "amplitude_m" : "motion", fmt::format("the motion lasts {} steps at {} Hz; it needs at least 4", c.steps, c.rate));
+  return c;
+}
 
-  TimeBase tb(rate);
-  const Tick steps = tb.StepsIn((m.ramp + m.cycles) / m.f);
-  if (steps < 4) r.Fail(m.flat ? "amplitude_m" : "motion", fmt::format("the motion lasts {} steps at {} Hz; it needs at least 4", steps, rate));
-  CharChannels ch;
-  auto t0 = std::chrono::steady_clock::now();
-  const std::string reason = DriveDamper(m, *damper, substeps, tb, steps, o, ch);
-  double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  auto peak = [&](Recording::Channel c) { return analysis::PeakAbs(ch.rec.data(c)); };
-  const bool energy = reason == "completed" && !m.is_record;
-  const double work = energy ? EnergyOfLastPeriod(ch, tb, steps, m.f) : 0.0;
-  RunResult res;
-  res.summary = SummaryHeader(s, "characterization");
-  auto& j = res.summary;
-  j["rate_hz"] = rate;
-  j["duration_s"] = tb.TimeOf(steps);
-  j["steps"] = steps;
-  j["test"] = {{"damper", model}, {"damper_substeps", substeps}};
+// The parts of the test (hybrid/hybrid_test.h): the prescribed motion as the substructure, the
+// damper with direct coupling at a unit interface scale, the held command; no failsafe limit
+// but a non-finite force, which stops the test at once.
+struct CharBuilt {
+  hybrid::TestParts parts;
+  dampers::BmmDamper* bmm = nullptr;
+};
+
+CharBuilt MakeCharParts(const CharSetup& c) {
+  const Scenario& s = *c.scenario;
+  CharBuilt b;
+  hybrid::TestParts& p = b.parts;
+  p.time = TimeBase(c.rate);
+  p.steps = c.steps;
+  p.substructure = std::make_unique<hybrid::PrescribedMotion>(ProfileOf(c.m), p.time);
+  std::string model;
+  p.damper = BuildDamper(s, TableReader(s.root["damper"].as_table(), s.path, "damper"), &model, &p.damper_substeps);
+  b.bmm = dynamic_cast<dampers::BmmDamper*>(p.damper.get());
+  if (c.m.temperature) b.bmm->set_temperature_C(*c.m.temperature);
+  p.semi_active = std::make_unique<hybrid::HeldCurrent>(c.m.command);
+  p.scaling = {1.0, 1.0};
+  p.failsafe.detect_instability = false;
+  p.safe_ramp_s = 0.0;
+  p.channels = CharacterizationChannels();
+  return b;
+}
+
+// summary.json of a finished test.
+nlohmann::json CharSummary(const CharSetup& c, const hybrid::HybridTest& test, dampers::BmmDamper* bmm,
+                           const std::string& mode) {
+  const Scenario& s = *c.scenario;
+  const CharMotion& m = c.m;
+  const Recording& rec = test.recording();
+  const TimeBase tb(c.rate);
+  const std::string reason(test.stop().reason);
+  auto data = [&](const char* n) { return rec.data(rec.Find(n)); };
+  auto peak = [&](const char* n) { return analysis::PeakAbs(data(n)); };
+  nlohmann::json j = SummaryHeader(s, "characterization", mode);
+  j["rate_hz"] = c.rate;
+  j["duration_s"] = tb.TimeOf(c.steps);
+  j["steps"] = c.steps;
+  j["test"] = {{"damper", c.model}, {"damper_substeps", test.parts().damper_substeps}};
   j["motion"] = MotionJson(m);
-  j["stop"] = {{"reason", reason}, {"time_s", ch.rec.size() ? ch.rec.data(ch.ct).back() : 0.0}};
-  j["peaks"] = {{"damper_force_kN", peak(ch.cf) / units::kKN}, {"damper_force_N", peak(ch.cf)},
-                {"damper_velocity_mm_s", peak(ch.cv) / units::kMm}, {"damper_stroke_mm", peak(ch.cx) / units::kMm}};
-  if (energy) {
-    const double w = 2 * M_PI * m.f;
+  j["stop"] = {{"reason", reason}, {"time_s", rec.size() ? data("t").back() : 0.0}};
+  j["peaks"] = {{"damper_force_kN", peak("fd") / units::kKN}, {"damper_force_N", peak("fd")},
+                {"damper_velocity_mm_s", peak("vm") / units::kMm}, {"damper_stroke_mm", peak("xm") / units::kMm}};
+  if (reason == "completed" && !m.is_record) {
+    const double work = EnergyOfLastPeriod(data("fd"), data("vm"), tb, c.steps, m.f);
     j["energy_per_cycle_J"] = work;
-    if (!m.triangular) j["equivalent_damping_N_s_per_m"] = work / (M_PI * w * m.X * m.X);
+    if (!m.triangular) {
+      const double w = 2 * M_PI * m.f;
+      j["equivalent_damping_N_s_per_m"] = work / (M_PI * w * m.X * m.X);
+    }
   }
-  if (m.is_record || m.flat) j["damper"] = DamperJson(s, m, model, bmm, ch, tb.TimeOf(steps));
-  j["timing"] = {{"wall_s", wall}};
+  if (m.is_record || m.flat) j["damper"] = DamperJson(s, m, c.model, bmm, rec, tb.TimeOf(c.steps));
+  return j;
+}
+
+}  // namespace
+
+RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
+  const CharSetup c = ReadCharacterization(s);
+  CharBuilt built = MakeCharParts(c);
+  dampers::BmmDamper* bmm = built.bmm;
+  runtime::ParameterRegistry params;  // the live view's `current_scale`
+  hybrid::HybridTest test(std::move(built.parts));
+  if (o.live)
+    test.SetCurrentScale(params.Add("current_scale", "1", "multiplier on the held damper command (1: as given)", 1.0, 0.0, 2.0));
+  test.WatchStopFlag(o.stop_flag);
+  RemoteLab* remote = ConnectLab(test, o, c.rate);  // --mode lab: the specimen in `rths lab`
+  auto t0 = std::chrono::steady_clock::now();
+  StepLoop loop(o, s, c.rate, test.recording(), o.live ? LiveHooksFor(test, &params) : LiveHooks{});
+  loop.Run([&] { return test.Step(); }, [&](const char* why) { test.RequestStop(why); }, test.capacity(),
+           static_cast<std::uint64_t>(c.steps));
+  if (remote) remote->Close();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string reason(test.stop().reason);
+  RunResult res;
+  res.summary = CharSummary(c, test, bmm, o.mode);
+  res.summary["timing"] = {{"wall_s", wall}};
+  if (remote) res.summary["lab"] = LabJson(remote->client().stats(), o.lab);
   res.exit_code = reason == "completed" ? 0 : 3;
-  // scenario_file added: the other runners record it too.
-  WriteRunFiles(o, ch.rec, {s.name, rate, {{"kind", "characterization"}, {"stop_reason", reason}, {"scenario_file", s.path}}},
-                res);
+  runtime::SignalFileInfo sfi{s.name, c.rate,
+                              {{"kind", "characterization"}, {"mode", o.mode}, {"stop_reason", reason}, {"scenario_file", s.path}}};
+  loop.Report(res.summary, sfi);
+  WriteRunFiles(o, test.recording(), sfi, res);
+  loop.FinishJournal(reason, o.write_signals && !o.out_dir.empty());
   return res;
 }
+
+LabRig CharacterizationLabRig(const Scenario& s) { return PartsLabRig(MakeCharParts(ReadCharacterization(s)).parts); }
 
 std::string FormatCharacterizationSummary(const nlohmann::json& j) {
   std::string out;

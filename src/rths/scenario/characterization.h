@@ -40,8 +40,15 @@
 
 namespace rths::scenario {
 
+struct LabRig;  // scenario/modes.h
+
 bool IsCharacterization(const Scenario& s);
+// The test on the one loop (hybrid/hybrid_test.h) with the parts of hybrid/prescribed_motion.h,
+// in any run mode (virtual, realtime, lab).
 RunResult RunCharacterization(const Scenario& s, const RunOptions& o);
+// `rths lab` for this kind: the specimen alone with direct coupling (the motion and the held
+// command stay on the model side).
+LabRig CharacterizationLabRig(const Scenario& s);
 // What `rths run` prints for such a run.
 std::string FormatCharacterizationSummary(const nlohmann::json& summary);
 
