@@ -59,7 +59,8 @@ TEST(Kinds, EveryShippedScenarioIsClaimedByTheKindItNames) {
 
 TEST(Kinds, DescriptionsListTheKindsThatHaveIt) {
   EXPECT_EQ(DescribeKinds([](const Kind& k) { return k.live_view; }),
-            "hybrid-test scenarios (the building benchmark and others without a kind) and kinds rotor_rtds and rail_hil");
+            "hybrid-test scenarios (the building benchmark and others without a kind) and kinds characterization, rotor_rtds and "
+            "rail_hil");
   EXPECT_EQ(DescribeKinds([](const Kind& k) { return k.sweep_analysis; }), "kind rotor_steady_state");
   EXPECT_EQ(KindNames([](const Kind& k) { return k.stability != nullptr; }), "rotor_rtds, rotor_steady_state");
   EXPECT_EQ(DescribeKinds([](const Kind&) { return false; }), "");
@@ -68,16 +69,16 @@ TEST(Kinds, DescriptionsListTheKindsThatHaveIt) {
 // A mode the kind does not run in is refused before anything runs, naming the kind's modes and
 // the kinds that do run in it.
 TEST(Kinds, RunScenarioRefusesAModeTheKindDoesNotRunIn) {
-  const Scenario s = LoadScenario((kSource / "scenarios/bmm_characterization.toml").string());
+  const Scenario s = LoadScenario((kSource / "scenarios/rotor_semi_active_sweep.toml").string());
   RunOptions o;
   o.mode = "realtime";
   try {
     RunScenario(s, o);
-    FAIL() << "a characterization ran in realtime mode";
+    FAIL() << "a rotor steady state ran in realtime mode";
   } catch (const ConfigError& e) {
     const std::string m = e.what();
     EXPECT_NE(m.find("'kind'"), std::string::npos) << m;
-    EXPECT_NE(m.find("kinds rotor_rtds and rail_hil"), std::string::npos) << m;
+    EXPECT_NE(m.find("kinds characterization, rotor_rtds and rail_hil"), std::string::npos) << m;
     EXPECT_NE(m.find("this kind runs in virtual mode"), std::string::npos) << m;
   }
 }
