@@ -119,7 +119,7 @@ def test_characterization_imposes_a_mat_displacement_record(tmp_path):
     t = dt * np.arange(1501)
     scipy.io.savemat(tmp_path / "motion.mat", {"x": A * np.sin(2 * np.pi * f * t), "t": t})
     scen = tmp_path / "rec.toml"
-    scen.write_text(f'name = "rec"\nkind = "characterization"\nrate_hz = 1000.0\nmotion = "record"\n'
+    scen.write_text(f'name = "rec"\nkind = "characterization"\nrate_hz = 1000.0\n[motion]\ntype = "record"\n'
                     f'record = "{tmp_path / "motion.mat"}"\nvariable = "x"\ntime_variable = "t"\n'
                     '[damper]\nmodel = "linear_viscous"\nc_N_s_per_m = 1000.0\n')
     r = rths("run", str(scen), "--quiet", "--out", str(tmp_path / "out"))

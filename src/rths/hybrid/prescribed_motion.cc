@@ -77,4 +77,13 @@ void PrescribedMotion::Record(Recording& rec, Tick) const noexcept {
 
 void HeldCurrent::DeclareChannels(Recording& rec) { ch_ = rec.Add("i_cmd", "A", "damper command"); }
 
+LoopChannels CharacterizationChannels() {
+  LoopChannels c;
+  c.target = c.command = c.measured = c.velocity = c.safe_ramp = {};
+  c.force_true = {"fd", "damper force"};
+  c.force_measured = {"fm", "measured damper force"};
+  c.coil_current = {"i_coil", "damper coil current"};
+  return c;
+}
+
 }  // namespace rths::hybrid

@@ -23,6 +23,7 @@
 
 #include "rths/core/motion.h"
 #include "rths/core/time.h"
+#include "rths/hybrid/hybrid_test.h"
 #include "rths/hybrid/loop_parts.h"
 
 namespace rths::hybrid {
@@ -79,5 +80,10 @@ class HeldCurrent final : public SemiActive {
   const std::atomic<double>* scale_ = nullptr;
   int ch_ = -1;
 };
+
+// The loop's channel names for these parts (signals.h5, docs/signals.md): t, xm and vm (the
+// substructure's), fd, fm, i_coil (the loop's), i_cmd (the held command's); no target, command
+// or safe-ramp channel (the imposed motion is the target and the command).
+LoopChannels CharacterizationChannels();
 
 }  // namespace rths::hybrid

@@ -34,36 +34,36 @@ bool IsCharacterization(const Scenario& s) {
 
 namespace {
 
-// The prescribed motion, as read from either layout (see the header).
+// The prescribed motion, as read from the [motion] table (see the header).
 struct CharMotion {
-  bool flat = false;        // top-level keys (seed 003) rather than a [motion] table
-  bool is_record = false;   // motion = "record"
-  bool triangular = false;  // motion = "triangular"
+  bool si = false;          // given in m (amplitude_m, velocity_m_s) rather than in mm
+  bool is_record = false;   // type = "record"
+  bool triangular = false;  // type = "triangular"
   double f = 0.0, X = 0.0, command = 0.0, settle = 0.5;
   int cycles = 0, ramp = 0;
   std::optional<double> temperature;
-  // motion = "record": a displacement record (m) from a MATLAB .mat file (matlab/mat_file.h),
+  // type = "record": a displacement record (m) from a MATLAB .mat file (matlab/mat_file.h),
   // imposed by linear interpolation (velocity: the slope of each sample interval).
   std::vector<double> rec_t, rec_x;
   std::string rec_file, rec_var;
 };
 
-void ReadRecordMotion(const Scenario& s, TableReader& r, CharMotion& m) {
-  r.String("motion", "record", {"triangular", "sine", "record"});
-  auto file = r.OptionalString("record");
-  if (!file) r.Fail("record", "is required for motion = \"record\": a .mat file with the displacement (m)");
+// The record's file, variables and sample times.
+void ReadRecordMotion(const Scenario& s, TableReader& t, CharMotion& m) {
+  auto file = t.OptionalString("record");
+  if (!file) t.Fail("record", "is required for type = \"record\": a .mat file with the displacement (m)");
   try {
     m.rec_file = excitation::FindDataFile(*file, s.dir).string();
   } catch (const ConfigError& e) {
     std::string msg = e.what();
     auto pos = msg.find("data file not found");
-    throw ConfigError::At(s.path, "record", fmt::format("\"{}\"", *file), pos == std::string::npos ? msg : msg.substr(pos));
+    throw ConfigError::At(s.path, t.Path("record"), fmt::format("\"{}\"", *file), pos == std::string::npos ? msg : msg.substr(pos));
   }
-  m.rec_var = r.String("variable", "x");
-  const auto tvar = r.OptionalString("time_variable");
-  const auto dt = r.OptionalNumber("dt_s", 1e-9, 10.0);
+  m.rec_var = t.String("variable", "x");
+  const auto tvar = t.OptionalString("time_variable");
+  const auto dt = t.OptionalNumber("dt_s", 1e-9, 10.0);
   if (tvar.has_value() == dt.has_value())
-    r.Fail(dt ? "time_variable" : "dt_s", "give exactly one of dt_s and time_variable for motion = \"record\"");
+    t.Fail(dt ? "time_variable" : "dt_s", "give exactly one of dt_s and time_variable for type = \"record\"");
   matlab::MatFile mf(m.rec_file);
   m.rec_x = mf.Vector(m.rec_var, "variable, displacement in m", 2, "expected an N×1 displacement with dt_s or time_variable");
   if (tvar) {
@@ -75,62 +75,85 @@ void ReadRecordMotion(const Scenario& s, TableReader& r, CharMotion& m) {
       if (!(m.rec_t[k] > m.rec_t[k - 1]))
         mf.Fail(*tvar, "time_variable, s", fmt::format("is not strictly increasing at element {}", k + 1));
     const double t0 = m.rec_t.front();
-    for (double& t : m.rec_t) t -= t0;
+    for (double& tt : m.rec_t) tt -= t0;
   } else {
     for (std::size_t k = 0; k < m.rec_x.size(); ++k) m.rec_t.push_back(static_cast<double>(k) * *dt);
   }
   for (double x : m.rec_x) m.X = std::max(m.X, std::abs(x));
   m.f = 1.0 / m.rec_t.back();
   m.cycles = 1;
-  m.command = r.Number("current_A", 0.0, -100.0, 100.0);
-  m.temperature = r.OptionalNumber("temperature_C", -60.0, 200.0);
 }
 
-void ReadFlatMotion(TableReader& r, CharMotion& m) {
-  m.triangular = r.String("motion", "sine", {"triangular", "sine", "record"}) == "triangular";
-  m.X = r.RequiredNumber("amplitude_m", 1e-9, 10.0);
-  // Exactly one of velocity_m_s (triangular: the constant speed; sine: the peak velocity) and
-  // frequency_hz.
-  auto vel = r.OptionalNumber("velocity_m_s", 1e-9, 100.0);
-  auto freq = r.OptionalNumber("frequency_hz", 1e-4, 1e3);
-  if (vel.has_value() == freq.has_value())
-    r.Fail(vel ? "frequency_hz" : "velocity_m_s", "give exactly one of velocity_m_s and frequency_hz");
-  m.f = freq ? *freq : m.triangular ? *vel / (4.0 * m.X) : *vel / (2 * M_PI * m.X);
-  if (m.triangular) {
-    if (r.Has("ramp_cycles")) r.Fail("ramp_cycles", "is for motion = \"sine\" only");
-  } else {
-    m.ramp = static_cast<int>(r.Integer("ramp_cycles", 0, 0, 1000));
-  }
-  m.cycles = static_cast<int>(r.Integer("cycles", 3, 1, 100000));
-  m.command = r.Number("current_A", 0.0, -100.0, 100.0);
-  m.temperature = r.OptionalNumber("temperature_C", -60.0, 200.0);
-  m.settle = r.Number("settle_fraction", 0.5, 0.0, 0.95);
+// One quantity given in m or in mm (not both): in m, or nothing.
+std::optional<double> MetresOrMm(TableReader& t, const char* m_key, const char* mm_key, double max_m, bool& si, bool& mm) {
+  auto in_m = t.OptionalNumber(m_key, 1e-9, max_m);
+  auto in_mm = t.OptionalNumber(mm_key, 1e-6, max_m * 1e3);
+  if (in_m && in_mm) t.Fail(mm_key, fmt::format("is also given as {}; give it once", m_key));
+  si = si || in_m.has_value();
+  mm = mm || in_mm.has_value();
+  if (in_mm) return *in_mm * units::kMm;
+  return in_m;
 }
 
-void ReadMotionTable(TableReader& r, CharMotion& m) {
-  auto t = r.Sub("motion");
-  if (!t.present()) r.Fail("motion", "is required for kind = \"characterization\": a [motion] table, or motion = \"triangular\" | \"sine\"");
-  m.f = t.RequiredNumber("frequency_hz", 1e-3, 1e3);
-  auto vel = t.OptionalNumber("velocity_amplitude_mm_s", 1e-6, 1e7);
-  auto amp = t.OptionalNumber("amplitude_mm", 1e-6, 1e5);
-  if (vel.has_value() == amp.has_value())
-    t.Fail(vel ? "amplitude_mm" : "velocity_amplitude_mm_s", "give exactly one of velocity_amplitude_mm_s and amplitude_mm");
-  m.X = amp ? *amp * units::kMm : *vel * units::kMm / (2 * M_PI * m.f);
+// Sine and triangular: exactly two of frequency, amplitude and velocity (triangular: the
+// constant speed, period 4X/v; sine: the peak velocity X ω), in one set of units.
+void ReadPeriodicMotion(TableReader& t, CharMotion& m) {
+  bool mm = false;
+  const auto amp = MetresOrMm(t, "amplitude_m", "amplitude_mm", 10.0, m.si, mm);
+  const auto vel = MetresOrMm(t, "velocity_m_s", "velocity_amplitude_mm_s", 100.0, m.si, mm);
+  const auto freq = t.OptionalNumber("frequency_hz", 1e-4, 1e3);
+  if (m.si && mm) t.Fail(t.Has("amplitude_mm") ? "amplitude_mm" : "velocity_amplitude_mm_s",
+                         "give the motion in m (amplitude_m, velocity_m_s) or in mm (amplitude_mm, velocity_amplitude_mm_s), not both");
+  if (amp.has_value() + vel.has_value() + freq.has_value() != 2)
+    t.Fail(freq ? (amp ? "velocity_m_s" : "amplitude_m") : "frequency_hz",
+           "give exactly two of frequency_hz, the amplitude (amplitude_m or amplitude_mm) and the velocity "
+           "(velocity_m_s or velocity_amplitude_mm_s)");
+  if (freq) m.f = *freq;
+  else m.f = m.triangular ? *vel / (4.0 * *amp) : *vel / (2 * M_PI * *amp);
+  if (amp) m.X = *amp;
+  else m.X = m.triangular ? *vel / (4.0 * m.f) : *vel / (2 * M_PI * m.f);
+  if (m.triangular && t.Has("ramp_cycles")) t.Fail("ramp_cycles", "is for type = \"sine\" only");
+  if (!m.triangular) m.ramp = static_cast<int>(t.Integer("ramp_cycles", 2, 0, 1000));
   m.cycles = static_cast<int>(t.Integer("cycles", 6, 1, 100000));
-  m.ramp = static_cast<int>(t.Integer("ramp_cycles", 2, 0, 1000));
-  m.command = t.Number("command", 0.0, -1e3, 1e3);
-  t.CheckUnknown();
+  m.settle = t.Number("settle_fraction", 0.5, 0.0, 0.95);
 }
 
-// Two layouts: a [motion] table (sine, seed 000) or top-level keys with motion = "triangular" |
-// "sine" | "record" (seed 003). See the header.
+// The keys a characterization motion has, which once were top-level keys.
+constexpr const char* kMotionKeys[] = {"amplitude_m", "amplitude_mm", "velocity_m_s", "velocity_amplitude_mm_s",
+                                       "frequency_hz", "current_A", "command", "temperature_C", "cycles",
+                                       "ramp_cycles", "settle_fraction", "record", "variable", "time_variable", "dt_s"};
+
+// The motion is the [motion] table; a string `motion` or a motion key at top level is the old
+// top-level layout, refused with how to write it as a table.
+void RefuseTopLevelMotion(const Scenario& s) {
+  if (const auto* n = s.root.get("motion"); n && !n->is_table())
+    throw ConfigError::At(s.path, "motion", ShowNode(*n),
+                          fmt::format("a characterization motion is the [motion] table: write the shape as motion.type "
+                                      "([motion] then type = {}) and the other motion keys under [motion] with it",
+                                      ShowNode(*n)));
+  for (const char* k : kMotionKeys)
+    if (const auto* n = s.root.get(k))
+      throw ConfigError::At(s.path, k, ShowNode(*n),
+                            fmt::format("is a motion key: a characterization motion is the [motion] table; write it as "
+                                        "motion.{0} ([motion] then {0} = {1}; on the command line --set motion.{0}={1})",
+                                        k, ShowNode(*n)));
+}
+
 CharMotion ReadMotion(const Scenario& s, TableReader& r) {
+  RefuseTopLevelMotion(s);
+  auto t = r.Sub("motion");
+  if (!t.present()) r.Fail("motion", "is required for kind = \"characterization\": a [motion] table");
   CharMotion m;
-  m.flat = s.root["motion"].is_string();
-  m.is_record = m.flat && s.root["motion"].value<std::string>() == std::optional<std::string>("record");
-  if (m.is_record) ReadRecordMotion(s, r, m);
-  else if (m.flat) ReadFlatMotion(r, m);
-  else ReadMotionTable(r, m);
+  const std::string type = t.String("type", "sine", {"sine", "triangular", "record"});
+  m.is_record = type == "record";
+  m.triangular = type == "triangular";
+  if (m.is_record) ReadRecordMotion(s, t, m);
+  else ReadPeriodicMotion(t, m);
+  if (t.Has("current_A") && t.Has("command")) t.Fail("command", "is also given as current_A; give the damper command once");
+  m.command = t.Number(t.Has("current_A") ? "current_A" : "command", 0.0, -1e3, 1e3);
+  m.temperature = t.OptionalNumber("temperature_C", -60.0, 200.0);
+  if (m.is_record) m.si = true;
+  t.CheckUnknown();
   return m;
 }
 
@@ -146,18 +169,6 @@ hybrid::MotionProfile ProfileOf(const CharMotion& m) {
   p.record_t_s = m.rec_t;
   p.record_x_m = m.rec_x;
   return p;
-}
-
-// The recorded channels (signals.h5): t, the imposed motion xm, vm (the substructure's), the
-// damper force fd, the measured force fm, the coil current i_coil (the loop's) and the held
-// command i_cmd (the chain's).
-hybrid::LoopChannels CharacterizationChannels() {
-  hybrid::LoopChannels c;
-  c.target = c.command = c.measured = c.velocity = c.safe_ramp = {};
-  c.force_true = {"fd", "damper force"};
-  c.force_measured = {"fm", "measured damper force"};
-  c.coil_current = {"i_coil", "damper coil current"};
-  return c;
 }
 
 // Energy dissipated over the last full period T: ∫ F v dt over [t_end − T, t_end] by the
@@ -187,7 +198,7 @@ nlohmann::json MotionJson(const CharMotion& m) {
   if (m.is_record)
     return {{"type", "record"}, {"record", m.rec_file}, {"variable", m.rec_var}, {"samples", m.rec_x.size()},
             {"record_duration_s", m.rec_t.back()}, {"max_abs_displacement_m", m.X}, {"current_A", m.command}};
-  if (m.flat) {
+  if (m.si) {
     nlohmann::json j = {{"type", m.triangular ? "triangular" : "sine"}, {"amplitude_m", m.X}, {"frequency_hz", m.f},
                         {"cycles", m.cycles}, {"current_A", m.command}, {"settle_fraction", m.settle}};
     j["velocity_m_s"] = m.triangular ? 4.0 * m.X * m.f : m.X * w;
@@ -271,13 +282,13 @@ CharSetup ReadCharacterization(const Scenario& s) {
   r.CheckUnknown();
   if (c.m.temperature) {
     if (!dynamic_cast<dampers::BmmDamper*>(damper.get()))
-      r.Fail("temperature_C", fmt::format("needs damper.model = \"bmm\" (model \"{}\" has no temperature)", c.model));
-    if (damper_temperature) r.Fail("temperature_C", "is also given as damper.temperature_C; give it once");
+      r.Fail("motion.temperature_C", fmt::format("needs damper.model = \"bmm\" (model \"{}\" has no temperature)", c.model));
+    if (damper_temperature) r.Fail("motion.temperature_C", "is also given as damper.temperature_C; give it once");
   }
   const TimeBase tb(c.rate);
   c.steps = tb.StepsIn((c.m.ramp + c.m.cycles) / c.m.f);
   if (c.steps < 4)
-    r.Fail(c.m.flat ? "amplitude_m" : "motion", fmt::format("the motion lasts {} steps at {} Hz; it needs at least 4", c.steps, c.rate));
+    r.Fail("motion", fmt::format("the motion lasts {} steps at {} Hz; it needs at least 4", c.steps, c.rate));
   return c;
 }
 
@@ -304,7 +315,7 @@ CharBuilt MakeCharParts(const CharSetup& c) {
   p.scaling = {1.0, 1.0};
   p.failsafe.detect_instability = false;
   p.safe_ramp_s = 0.0;
-  p.channels = CharacterizationChannels();
+  p.channels = hybrid::CharacterizationChannels();
   return b;
 }
 
@@ -335,7 +346,7 @@ nlohmann::json CharSummary(const CharSetup& c, const hybrid::HybridTest& test, d
       j["equivalent_damping_N_s_per_m"] = work / (M_PI * w * m.X * m.X);
     }
   }
-  if (m.is_record || m.flat) j["damper"] = DamperJson(s, m, c.model, bmm, rec, tb.TimeOf(c.steps));
+  if (m.si) j["damper"] = DamperJson(s, m, c.model, bmm, rec, tb.TimeOf(c.steps));
   return j;
 }
 

@@ -1,39 +1,40 @@
 // rths scenario: damper characterization — the specimen alone under a prescribed motion, as in
 // the identification tests of seed 000 Sec. 2.3 (3.5 Hz sinusoids at 25 and 450 mm/s peak
-// velocity, force–velocity loops).
+// velocity, force–velocity loops) and seed 003 Fig. 6 (1 Hz, 10 mm sine) and Fig. 9 (0.01 m/s
+// triangular wave). The test is the one loop (hybrid/hybrid_test.h) with the prescribed motion
+// as its substructure and the held command as its semi-active chain (hybrid/prescribed_motion.h),
+// so it runs in every mode (virtual, realtime, lab against `rths lab`, the dashboard).
 //
 //   kind = "characterization"
 //   rate_hz = 1000
-//   [motion]
-//   frequency_hz = 3.5
-//   velocity_amplitude_mm_s = 450     # or amplitude_mm (one of the two)
-//   cycles = 6                        # at full amplitude, after the ramp
-//   ramp_cycles = 2                   # amplitude raised by a half-cosine taper (no start-up spike)
-//   command = 0.0                     # damper command held (A, V or restrictor opening)
+//   [motion]                          # the one layout: every motion key is in this table
+//   type = "sine"                     # or "triangular" or "record" (default "sine")
+//   frequency_hz = 3.5                # sine, triangular: exactly two of frequency_hz, the
+//   velocity_amplitude_mm_s = 450     #   amplitude (amplitude_mm or amplitude_m) and the velocity
+//                                     #   (velocity_amplitude_mm_s or velocity_m_s; triangular:
+//                                     #   the constant speed, period 4X/v; sine: the peak X ω),
+//                                     #   all in mm or all in m
+//   cycles = 6                        # full periods after the ramp (default 6)
+//   ramp_cycles = 2                   # sine only: half-cosine amplitude taper (default 2)
+//   command = 0.0                     # damper command held (A, V or restrictor opening); or
+//                                     #   current_A (the same, for an MR damper's coil current)
+//   temperature_C = 45                # optional; needs [damper] model = "bmm"
+//   settle_fraction = 0.5             # part of each constant-velocity segment left out
 //   [damper]                          # as in every scenario
+// type = "record": record (a .mat file), variable (default "x", m), and time_variable or dt_s.
+// A `motion` string or a motion key at top level (the former top-level layout) is a ConfigError
+// that says how to write it as a [motion] table.
 //
-// x(t) = a(t) X sin(ω t), X = V/ω, a the taper; the damper integrates its substeps with the motion
-// interpolated. summary.json: peaks (force_kN, force_N, velocity_mm_s, stroke_mm), the energy
-// dissipated over the last full period, ∫F v dt (J), and the equivalent viscous damping
-// W/(π ω X²) (N·s/m).
-//
-// Second layout (seed 003 Fig. 6 and 9, issue 4 contract): the motion is given at top level,
-//   kind = "characterization"
-//   motion = "triangular"              # or "sine"
-//   amplitude_m = 0.01
-//   velocity_m_s = 0.01                # or frequency_hz (exactly one); triangular: the constant
-//                                      # speed (period 4X/v); sine: the peak velocity X ω
-//   current_A = 0.4                    # coil current held (the damper command)
-//   temperature_C = 45                 # optional; needs [damper] model = "bmm"
-//   cycles = 3                         # full periods; sine also takes ramp_cycles (default 0)
-//   settle_fraction = 0.5              # part of each constant-velocity segment left out
-//   [damper]
-//   model = "bmm"
-// Triangular: x = X tri(t/T) starting at 0 upwards, T = 4X/v, reversals at T/4 + m T/2.
-// summary.json adds damper.steady_force_N = mean |F| over the constant-velocity parts (each
-// segment between reversals after its first settle_fraction; for a sine, the full-amplitude
-// samples with |v| >= 0.9 of the peak velocity), damper.steady_force_up_N / _down_N (mean F
-// over v > 0, mean −F over v < 0), and peaks.damper_force_N.
+// summary.json: peaks (force_kN, force_N, velocity_mm_s, stroke_mm), the energy dissipated over
+// the last full period, ∫F v dt (J), and for a sine the equivalent viscous damping W/(π ω X²)
+// (N·s/m). The `motion` block echoes the motion in the units it was given: in mm, frequency_hz,
+// amplitude_mm, velocity_amplitude_mm_s, cycles, ramp_cycles, command; in m (and for a record),
+// type, amplitude_m, velocity_m_s, frequency_hz, cycles, current_A, settle_fraction and
+// ramp_cycles (sine), with damper.steady_force_N = mean |F| over the constant-velocity parts
+// (triangular: each segment between reversals after its first settle_fraction; sine: the
+// full-amplitude samples with |v| >= 0.9 of the peak velocity), damper.steady_force_up_N /
+// _down_N (mean F over v > 0, mean −F over v < 0), and for the BMM its temperature, parameter
+// set and yield stress.
 #pragma once
 
 #include "rths/scenario/run.h"

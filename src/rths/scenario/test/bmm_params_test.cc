@@ -140,7 +140,7 @@ TEST(BmmParams, CalibratedDamperIsStrongerWhenColdAsTheTemperatureLawsGive) {
   double f45 = 0, last = 0;
   for (double t : {45.0, 31.0, 20.0}) {
     auto r = RunCharacterization(LoadScenario(kChar, {"damper.parameters=\"../data/dampers/bmm_seed003_fig9.toml\"",
-                                                      "velocity_m_s=0.05", fmt::format("temperature_C={}", t)}),
+                                                      "motion.velocity_m_s=0.05", fmt::format("motion.temperature_C={}", t)}),
                                  RunOptions{});
     const double f = r.summary["damper"]["steady_force_N"].get<double>();
     dampers::BmmParams pt = p;

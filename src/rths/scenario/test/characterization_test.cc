@@ -8,6 +8,9 @@
 
 #include "rths/core/error.h"
 #include "rths/dampers/bmm_damper.h"
+#include "rths/runtime/parameters.h"
+#include "rths/runtime/telemetry.h"
+#include "rths/scenario/run.h"
 #include "rths/scenario/scenario.h"
 
 namespace rths::scenario {
@@ -53,11 +56,11 @@ TEST(Characterization, MotionNeedsExactlyOneAmplitude) {
 }
 
 
-// Top-level layout, triangular: a linear viscous damper at constant speed v gives exactly c v on
+// Triangular, in m: a linear viscous damper at constant speed v gives exactly c v on
 // every constant-velocity sample, in both directions.
 TEST(Characterization, TriangularSteadyForceOfLinearViscousIsCV) {
   auto f = Write("char_tri.toml",
-                 "kind = \"characterization\"\nmotion = \"triangular\"\namplitude_m = 0.01\n"
+                 "kind = \"characterization\"\n[motion]\ntype = \"triangular\"\namplitude_m = 0.01\n"
                  "velocity_m_s = 0.02\ncurrent_A = 0\ncycles = 2\n[damper]\nmodel = \"linear_viscous\"\n"
                  "c_N_s_per_m = 5000\n");
   auto r = RunCharacterization(LoadScenario(f), RunOptions{});
@@ -71,11 +74,11 @@ TEST(Characterization, TriangularSteadyForceOfLinearViscousIsCV) {
   EXPECT_NEAR(r.summary["motion"]["frequency_hz"].get<double>(), 0.5, 1e-12);
 }
 
-// Top-level layout, sine: mean |c v| over |v| >= 0.9 V is c V sin(θ0)/θ0, θ0 = acos(0.9).
+// Sine, in m: mean |c v| over |v| >= 0.9 V is c V sin(θ0)/θ0, θ0 = acos(0.9).
 TEST(Characterization, SineSteadyForceOfLinearViscous) {
   auto f = Write("char_sine.toml",
-                 "kind = \"characterization\"\nrate_hz = 2000\nmotion = \"sine\"\namplitude_m = 0.01\n"
-                 "frequency_hz = 1.0\ncycles = 4\n[damper]\nmodel = \"linear_viscous\"\nc_N_s_per_m = 5000\n");
+                 "kind = \"characterization\"\nrate_hz = 2000\n[motion]\ntype = \"sine\"\namplitude_m = 0.01\n"
+                 "frequency_hz = 1.0\ncycles = 4\nramp_cycles = 0\n[damper]\nmodel = \"linear_viscous\"\nc_N_s_per_m = 5000\n");
   auto r = RunCharacterization(LoadScenario(f), RunOptions{});
   const double cv = 5000 * 0.01 * 2 * M_PI, t0 = std::acos(0.9);
   EXPECT_NEAR(r.summary["damper"]["steady_force_N"].get<double>(), cv * std::sin(t0) / t0, 2e-3 * cv);
@@ -110,16 +113,17 @@ TEST(Characterization, BmmTemperatureOrdersTheSteadyForce) {
   double last = 0.0;
   for (const char* t : {"temperature_C=45", "temperature_C=31", "temperature_C=20"}) {
     auto r = RunCharacterization(
-        LoadScenario(std::string(RTHS_SOURCE_DIR) + "/scenarios/bmm_characterization.toml", {t, "cycles=1"}), RunOptions{});
+        LoadScenario(std::string(RTHS_SOURCE_DIR) + "/scenarios/bmm_characterization.toml", {std::string("motion.") + t, "motion.cycles=1"}), RunOptions{});
     const double f = r.summary["damper"]["steady_force_N"].get<double>();
     EXPECT_GT(f, last) << t;
     last = f;
   }
 }
 
-TEST(Characterization, TopLevelLayoutErrorsNameTheKey) {
+// Every motion key is in the [motion] table; errors name the key with its table.
+TEST(Characterization, MotionTableErrorsNameTheKey) {
   auto expect_error = [](const std::string& body, const char* key) {
-    auto f = Write("char_err.toml", "kind = \"characterization\"\namplitude_m = 0.01\n" + body);
+    auto f = Write("char_err.toml", "kind = \"characterization\"\n[motion]\namplitude_m = 0.01\n" + body);
     try {
       RunCharacterization(LoadScenario(f), RunOptions{});
       ADD_FAILURE() << "no error for " << body;
@@ -127,21 +131,133 @@ TEST(Characterization, TopLevelLayoutErrorsNameTheKey) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   };
-  expect_error("motion = \"square\"\nvelocity_m_s = 0.01\n[damper]\nmodel = \"bmm\"\n", "'motion'");
-  expect_error("motion = \"triangular\"\nvelocity_m_s = 0.01\nfrequency_hz = 1\n[damper]\nmodel = \"bmm\"\n",
-               "frequency_hz");
-  expect_error("motion = \"sine\"\n[damper]\nmodel = \"bmm\"\n", "velocity_m_s");
-  expect_error("motion = \"triangular\"\nvelocity_m_s = 0.01\nramp_cycles = 1\n[damper]\nmodel = \"bmm\"\n",
-               "ramp_cycles");
-  expect_error("motion = \"triangular\"\nvelocity_m_s = 0.01\ntemperature_C = 20\n[damper]\nmodel = \"linear_viscous\"\n",
-               "temperature_C");
-  expect_error("motion = \"triangular\"\nvelocity_m_s = 0.01\ntemperature_C = 20\n[damper]\nmodel = \"bmm\"\n"
-               "temperature_C = 30\n", "temperature_C");
-  expect_error("motion = \"triangular\"\nvelocity_m_s = 0.01\n[damper]\nmodel = \"bmm\"\ntemperature_C = 900\n",
+  expect_error("type = \"square\"\nvelocity_m_s = 0.01\n[damper]\nmodel = \"bmm\"\n", "'motion.type'");
+  expect_error("type = \"triangular\"\nvelocity_m_s = 0.01\nfrequency_hz = 1\n[damper]\nmodel = \"bmm\"\n",
+               "exactly two of frequency_hz");
+  expect_error("type = \"sine\"\n[damper]\nmodel = \"bmm\"\n", "'motion.frequency_hz'");
+  expect_error("velocity_amplitude_mm_s = 10\n[damper]\nmodel = \"bmm\"\n", "not both");
+  expect_error("amplitude_mm = 10\nfrequency_hz = 1\n[damper]\nmodel = \"bmm\"\n", "give it once");
+  expect_error("type = \"triangular\"\nvelocity_m_s = 0.01\nramp_cycles = 1\n[damper]\nmodel = \"bmm\"\n",
+               "'motion.ramp_cycles'");
+  expect_error("velocity_m_s = 0.01\ncurrent_A = 1\ncommand = 1\n[damper]\nmodel = \"bmm\"\n", "'motion.command'");
+  expect_error("type = \"triangular\"\nvelocity_m_s = 0.01\ntemperature_C = 20\n[damper]\nmodel = \"linear_viscous\"\n",
+               "motion.temperature_C");
+  expect_error("type = \"triangular\"\nvelocity_m_s = 0.01\ntemperature_C = 20\n[damper]\nmodel = \"bmm\"\n"
+               "temperature_C = 30\n", "motion.temperature_C");
+  expect_error("type = \"triangular\"\nvelocity_m_s = 0.01\n[damper]\nmodel = \"bmm\"\ntemperature_C = 900\n",
                "damper.temperature_C");
-  expect_error("motion = \"triangular\"\nvelocity_m_s = 0.01\n[damper]\nmodel = \"bmm\"\ntemperature_C = \"hot\"\n",
-               "damper.temperature_C");
-  expect_error("motion = \"triangular\"\nvelocity_m_s = 0.01\nstroke = 3\n[damper]\nmodel = \"bmm\"\n", "stroke");
+  expect_error("type = \"triangular\"\nvelocity_m_s = 0.01\nstroke = 3\n[damper]\nmodel = \"bmm\"\n", "motion.stroke");
+}
+
+// The former top-level layout is refused, naming the file and the key and saying how to write
+// it as a [motion] table; so is a top-level motion key set on the command line.
+TEST(Characterization, TopLevelMotionKeysAreRefusedWithTheTableForm) {
+  auto f = Write("char_flat.toml",
+                 "kind = \"characterization\"\nmotion = \"triangular\"\namplitude_m = 0.01\nvelocity_m_s = 0.01\n"
+                 "[damper]\nmodel = \"bmm\"\n");
+  try {
+    RunCharacterization(LoadScenario(f), RunOptions{});
+    ADD_FAILURE() << "the top-level layout ran";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("char_flat.toml"), std::string::npos) << m;
+    EXPECT_NE(m.find("key 'motion' = \"triangular\""), std::string::npos) << m;
+    EXPECT_NE(m.find("[motion] then type = \"triangular\""), std::string::npos) << m;
+  }
+  auto g = Write("char_flat_key.toml",
+                 "kind = \"characterization\"\ncurrent_A = 0.4\n[motion]\namplitude_m = 0.01\nfrequency_hz = 1\n"
+                 "[damper]\nmodel = \"bmm\"\n");
+  try {
+    RunCharacterization(LoadScenario(g), RunOptions{});
+    ADD_FAILURE() << "a top-level current_A ran";
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("char_flat_key.toml"), std::string::npos) << m;
+    EXPECT_NE(m.find("key 'current_A'"), std::string::npos) << m;
+    EXPECT_NE(m.find("motion.current_A ([motion] then current_A = 0.4"), std::string::npos) << m;
+  }
+  EXPECT_THROW(RunCharacterization(LoadScenario(std::string(RTHS_SOURCE_DIR) + "/scenarios/bmm_characterization.toml",
+                                                {"current_A=0.8"}),
+                                   RunOptions{}),
+               ConfigError);
+}
+
+// The one loop's modes: realtime gives exactly the virtual recording (the loop never reads the
+// clock).
+TEST(Characterization, RealtimeGivesExactlyTheVirtualRecording) {
+  const auto s = LoadScenario(std::string(RTHS_SOURCE_DIR) + "/scenarios/bmm_sine_1hz_10mm.toml",
+                              {"motion.frequency_hz=4", "motion.cycles=1"});
+  std::vector<std::vector<double>> virt, rt;
+  auto keep = [](std::vector<std::vector<double>>& out) {
+    return [&out](const Recording& rec, const runtime::SignalFileInfo&) {
+      for (std::size_t c = 0; c < rec.channel_count(); ++c) {
+        const auto d = rec.data(static_cast<int>(c));
+        out.emplace_back(d.begin(), d.end());
+      }
+    };
+  };
+  RunOptions o;
+  o.write_signals = false;
+  o.recording = keep(virt);
+  const RunResult a = RunScenario(s, o);
+  o.mode = "realtime";
+  o.abort_after_overruns = 0;  // a VM stall must not stop the comparison
+  o.recording = keep(rt);
+  const RunResult b = RunScenario(s, o);
+  ASSERT_EQ(a.summary["stop"]["reason"], "completed");
+  ASSERT_EQ(b.summary["stop"]["reason"], "completed");
+  EXPECT_EQ(b.summary["mode"], "realtime");
+  ASSERT_EQ(virt.size(), rt.size());
+  for (std::size_t c = 0; c < virt.size(); ++c) EXPECT_EQ(virt[c], rt[c]) << "channel " << c;
+  EXPECT_EQ(a.summary["energy_per_cycle_J"], b.summary["energy_per_cycle_J"]);
+}
+
+// A live view that keeps the run's registry and stop (what the dashboard gets), counting rows.
+class View final : public runtime::LiveView, runtime::RowConsumer {
+ public:
+  void BeginRun(const runtime::LiveRun& run) override {
+    params = run.parameters;
+    stop = run.stop;
+  }
+  runtime::RowConsumer* rows() override { return this; }
+  void EndRun(const nlohmann::json&) override { ended = true; }
+  void OnRows(std::uint64_t, std::span<const double>, std::size_t n) override { rows_seen += n; }
+  runtime::ParameterRegistry* params = nullptr;
+  std::function<void()> stop;
+  std::uint64_t rows_seen = 0;
+  bool ended = false;
+};
+
+// The dashboard's `current_scale` multiplies the held command from the next step on; its
+// operator stop ends the test.
+TEST(Characterization, LiveCurrentScaleAndOperatorStop) {
+  const auto s = LoadScenario(std::string(RTHS_SOURCE_DIR) + "/scenarios/bmm_sine_1hz_10mm.toml");
+  View view;
+  RunOptions o;
+  o.live = &view;
+  o.write_signals = false;
+  const long steps = 3000;
+  long set_after = -1;
+  o.progress = [&](double f) {
+    if (set_after < 0 && f >= 0.3) {
+      set_after = std::lround(f * steps);
+      ASSERT_EQ(view.params->Set("current_scale", 0.5), "");
+    }
+    if (f >= 0.6) view.stop();
+  };
+  std::vector<double> i_cmd;
+  o.recording = [&](const Recording& rec, const runtime::SignalFileInfo&) {
+    const auto d = rec.data(rec.Find("i_cmd"));
+    i_cmd.assign(d.begin(), d.end());
+  };
+  const RunResult r = RunScenario(s, o);
+  ASSERT_GT(set_after, 0);
+  EXPECT_EQ(r.summary["stop"]["reason"], "operator");
+  EXPECT_TRUE(view.ended);
+  EXPECT_GT(view.rows_seen, 0u);
+  for (long k = 0; k <= set_after; ++k) ASSERT_EQ(i_cmd[k], 0.4) << k;
+  for (std::size_t k = set_after + 2; k < i_cmd.size(); ++k) ASSERT_EQ(i_cmd[k], 0.2) << k;
+  EXPECT_EQ(r.summary["live_parameters"]["current_scale"]["final"], 0.5);
 }
 
 }  // namespace
