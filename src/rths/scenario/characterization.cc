@@ -205,6 +205,9 @@ nlohmann::json MotionJson(const CharMotion& m) {
     if (!m.triangular) j["ramp_cycles"] = m.ramp;
     return j;
   }
+  if (m.triangular)  // the constant speed 4 X f
+    return {{"type", "triangular"}, {"frequency_hz", m.f}, {"amplitude_mm", m.X / units::kMm},
+            {"velocity_amplitude_mm_s", 4.0 * m.X * m.f / units::kMm}, {"cycles", m.cycles}, {"command", m.command}};
   return {{"frequency_hz", m.f}, {"amplitude_mm", m.X / units::kMm}, {"velocity_amplitude_mm_s", m.X * w / units::kMm},
           {"cycles", m.cycles}, {"ramp_cycles", m.ramp}, {"command", m.command}};
 }
@@ -239,8 +242,9 @@ nlohmann::json SteadyForceJson(const CharMotion& m, const Recording& rec, double
           {"steady_force_up_N", nu ? up / nu : 0.0}, {"steady_force_down_N", nd ? down / nd : 0.0}};
 }
 
-// summary.json `damper`: the model and command; for the top-level layout the steady forces; for
-// the BMM its temperature (and, top-level, its parameter set and yield stress).
+// summary.json `damper` (a motion in m or a record): the model and command; for a periodic
+// motion the steady forces; for the BMM its temperature (and, periodic, its parameter set and
+// yield stress).
 nlohmann::json DamperJson(const Scenario& s, const CharMotion& m, const std::string& model, dampers::BmmDamper* bmm,
                           const Recording& rec, double t_end) {
   nlohmann::json d = {{"model", model}, {"current_A", m.command}};
@@ -393,7 +397,7 @@ std::string FormatCharacterizationSummary(const nlohmann::json& j) {
                        mo["record"].get<std::string>(), mo["variable"].get<std::string>(),
                        mo["samples"].get<std::size_t>(), mo["record_duration_s"].get<double>(),
                        mo["max_abs_displacement_m"].get<double>() * 1e3, mo["current_A"].get<double>());
-  } else if (mo.contains("type")) {  // top-level motion layout (seed 003)
+  } else if (mo.contains("amplitude_m")) {  // a motion given in m (seed 003)
     const bool tri = mo["type"] == "triangular";
     out += fmt::format("{}: damper {} alone, {} {}, {:.3f} mm, {:.3f} A, {} cycles\n",
                        j["scenario"].get<std::string>(), j["test"]["damper"].get<std::string>(),
@@ -402,9 +406,11 @@ std::string FormatCharacterizationSummary(const nlohmann::json& j) {
                        tri ? "triangular" : "sine", mo["amplitude_m"].get<double>() * 1e3,
                        mo["current_A"].get<double>(), mo["cycles"].get<int>());
   } else {
-    out += fmt::format("{}: damper {} alone, {} Hz sine, {:.1f} mm/s peak velocity ({:.3f} mm), {} cycles\n",
+    const bool tri = mo.value("type", "") == "triangular";
+    out += fmt::format("{}: damper {} alone, {} Hz {}, {:.1f} mm/s {} ({:.3f} mm), {} cycles\n",
                        j["scenario"].get<std::string>(), j["test"]["damper"].get<std::string>(),
-                       mo["frequency_hz"].get<double>(), mo["velocity_amplitude_mm_s"].get<double>(),
+                       mo["frequency_hz"].get<double>(), tri ? "triangular" : "sine",
+                       mo["velocity_amplitude_mm_s"].get<double>(), tri ? "constant speed" : "peak velocity",
                        mo["amplitude_mm"].get<double>(), mo["cycles"].get<int>());
   }
   out += fmt::format("stop: {} at {:.3f} s\n", j["stop"]["reason"].get<std::string>(), j["stop"]["time_s"].get<double>());

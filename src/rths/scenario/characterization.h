@@ -28,7 +28,8 @@
 // summary.json: peaks (force_kN, force_N, velocity_mm_s, stroke_mm), the energy dissipated over
 // the last full period, ∫F v dt (J), and for a sine the equivalent viscous damping W/(π ω X²)
 // (N·s/m). The `motion` block echoes the motion in the units it was given: in mm, frequency_hz,
-// amplitude_mm, velocity_amplitude_mm_s, cycles, ramp_cycles, command; in m (and for a record),
+// amplitude_mm, velocity_amplitude_mm_s, cycles, command and ramp_cycles (sine) or type =
+// "triangular"; in m,
 // type, amplitude_m, velocity_m_s, frequency_hz, cycles, current_A, settle_fraction and
 // ramp_cycles (sine), with damper.steady_force_N = mean |F| over the constant-velocity parts
 // (triangular: each segment between reversals after its first settle_fraction; sine: the

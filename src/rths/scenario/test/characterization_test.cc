@@ -120,6 +120,23 @@ TEST(Characterization, BmmTemperatureOrdersTheSteadyForce) {
   }
 }
 
+// Triangular, in mm (frequency and amplitude): a linear viscous damper at the constant speed
+// v = 4 X f draws the constant power c v², so a period dissipates c v² / f = 16 c X² f.
+TEST(Characterization, TriangularInMmDissipatesCVSquaredPerPeriod) {
+  auto f = Write("char_tri_mm.toml",
+                 "kind = \"characterization\"\n[motion]\ntype = \"triangular\"\nfrequency_hz = 2\namplitude_mm = 5\n"
+                 "cycles = 2\n[damper]\nmodel = \"linear_viscous\"\nc_N_s_per_m = 4000\n");
+  auto r = RunCharacterization(LoadScenario(f), RunOptions{});
+  ASSERT_EQ(r.summary["stop"]["reason"], "completed");
+  const double exact = 16 * 4000 * 0.005 * 0.005 * 2;
+  EXPECT_NEAR(r.summary["energy_per_cycle_J"].get<double>(), exact, 1e-9 * exact);
+  EXPECT_EQ(r.summary["motion"]["type"], "triangular");
+  EXPECT_NEAR(r.summary["motion"]["velocity_amplitude_mm_s"].get<double>(), 40.0, 1e-12);
+  EXPECT_FALSE(r.summary.contains("equivalent_damping_N_s_per_m"));
+  EXPECT_NE(FormatCharacterizationSummary(r.summary).find("2 Hz triangular, 40.0 mm/s constant speed"), std::string::npos)
+      << FormatCharacterizationSummary(r.summary);
+}
+
 // Every motion key is in the [motion] table; errors name the key with its table.
 TEST(Characterization, MotionTableErrorsNameTheKey) {
   auto expect_error = [](const std::string& body, const char* key) {
