@@ -18,7 +18,11 @@
 #include "rths/excitation/record_reader.h"
 #include "rths/matlab/mat_file.h"
 #include "rths/runtime/signal_files.h"
+#include "rths/hybrid/hybrid_test.h"
+#include "rths/hybrid/prescribed_motion.h"
+#include "rths/runtime/parameters.h"
 #include "rths/scenario/build.h"
+#include "rths/scenario/modes.h"
 #include "rths/scenario/table_reader.h"
 
 namespace rths::scenario {
@@ -30,36 +34,36 @@ bool IsCharacterization(const Scenario& s) {
 
 namespace {
 
-// The prescribed motion, as read from either layout (see the header).
+// The prescribed motion, as read from the [motion] table (see the header).
 struct CharMotion {
-  bool flat = false;        // top-level keys (seed 003) rather than a [motion] table
-  bool is_record = false;   // motion = "record"
-  bool triangular = false;  // motion = "triangular"
+  bool si = false;          // given in m (amplitude_m, velocity_m_s) rather than in mm
+  bool is_record = false;   // type = "record"
+  bool triangular = false;  // type = "triangular"
   double f = 0.0, X = 0.0, command = 0.0, settle = 0.5;
   int cycles = 0, ramp = 0;
   std::optional<double> temperature;
-  // motion = "record": a displacement record (m) from a MATLAB .mat file (matlab/mat_file.h),
+  // type = "record": a displacement record (m) from a MATLAB .mat file (matlab/mat_file.h),
   // imposed by linear interpolation (velocity: the slope of each sample interval).
   std::vector<double> rec_t, rec_x;
   std::string rec_file, rec_var;
 };
 
-void ReadRecordMotion(const Scenario& s, TableReader& r, CharMotion& m) {
-  r.String("motion", "record", {"triangular", "sine", "record"});
-  auto file = r.OptionalString("record");
-  if (!file) r.Fail("record", "is required for motion = \"record\": a .mat file with the displacement (m)");
+// The record's file, variables and sample times.
+void ReadRecordMotion(const Scenario& s, TableReader& t, CharMotion& m) {
+  auto file = t.OptionalString("record");
+  if (!file) t.Fail("record", "is required for type = \"record\": a .mat file with the displacement (m)");
   try {
     m.rec_file = excitation::FindDataFile(*file, s.dir).string();
   } catch (const ConfigError& e) {
     std::string msg = e.what();
     auto pos = msg.find("data file not found");
-    throw ConfigError::At(s.path, "record", fmt::format("\"{}\"", *file), pos == std::string::npos ? msg : msg.substr(pos));
+    throw ConfigError::At(s.path, t.Path("record"), fmt::format("\"{}\"", *file), pos == std::string::npos ? msg : msg.substr(pos));
   }
-  m.rec_var = r.String("variable", "x");
-  const auto tvar = r.OptionalString("time_variable");
-  const auto dt = r.OptionalNumber("dt_s", 1e-9, 10.0);
+  m.rec_var = t.String("variable", "x");
+  const auto tvar = t.OptionalString("time_variable");
+  const auto dt = t.OptionalNumber("dt_s", 1e-9, 10.0);
   if (tvar.has_value() == dt.has_value())
-    r.Fail(dt ? "time_variable" : "dt_s", "give exactly one of dt_s and time_variable for motion = \"record\"");
+    t.Fail(dt ? "time_variable" : "dt_s", "give exactly one of dt_s and time_variable for type = \"record\"");
   matlab::MatFile mf(m.rec_file);
   m.rec_x = mf.Vector(m.rec_var, "variable, displacement in m", 2, "expected an N×1 displacement with dt_s or time_variable");
   if (tvar) {
@@ -71,151 +75,109 @@ void ReadRecordMotion(const Scenario& s, TableReader& r, CharMotion& m) {
       if (!(m.rec_t[k] > m.rec_t[k - 1]))
         mf.Fail(*tvar, "time_variable, s", fmt::format("is not strictly increasing at element {}", k + 1));
     const double t0 = m.rec_t.front();
-    for (double& t : m.rec_t) t -= t0;
+    for (double& tt : m.rec_t) tt -= t0;
   } else {
     for (std::size_t k = 0; k < m.rec_x.size(); ++k) m.rec_t.push_back(static_cast<double>(k) * *dt);
   }
   for (double x : m.rec_x) m.X = std::max(m.X, std::abs(x));
   m.f = 1.0 / m.rec_t.back();
   m.cycles = 1;
-  m.command = r.Number("current_A", 0.0, -100.0, 100.0);
-  m.temperature = r.OptionalNumber("temperature_C", -60.0, 200.0);
 }
 
-void ReadFlatMotion(TableReader& r, CharMotion& m) {
-  m.triangular = r.String("motion", "sine", {"triangular", "sine", "record"}) == "triangular";
-  m.X = r.RequiredNumber("amplitude_m", 1e-9, 10.0);
-  // Exactly one of velocity_m_s (triangular: the constant speed; sine: the peak velocity) and
-  // frequency_hz.
-  auto vel = r.OptionalNumber("velocity_m_s", 1e-9, 100.0);
-  auto freq = r.OptionalNumber("frequency_hz", 1e-4, 1e3);
-  if (vel.has_value() == freq.has_value())
-    r.Fail(vel ? "frequency_hz" : "velocity_m_s", "give exactly one of velocity_m_s and frequency_hz");
-  m.f = freq ? *freq : m.triangular ? *vel / (4.0 * m.X) : *vel / (2 * M_PI * m.X);
-  if (m.triangular) {
-    if (r.Has("ramp_cycles")) r.Fail("ramp_cycles", "is for motion = \"sine\" only");
-  } else {
-    m.ramp = static_cast<int>(r.Integer("ramp_cycles", 0, 0, 1000));
-  }
-  m.cycles = static_cast<int>(r.Integer("cycles", 3, 1, 100000));
-  m.command = r.Number("current_A", 0.0, -100.0, 100.0);
-  m.temperature = r.OptionalNumber("temperature_C", -60.0, 200.0);
-  m.settle = r.Number("settle_fraction", 0.5, 0.0, 0.95);
+// One quantity given in m or in mm (not both): in m, or nothing.
+std::optional<double> MetresOrMm(TableReader& t, const char* m_key, const char* mm_key, double max_m, bool& si, bool& mm) {
+  auto in_m = t.OptionalNumber(m_key, 1e-9, max_m);
+  auto in_mm = t.OptionalNumber(mm_key, 1e-6, max_m * 1e3);
+  if (in_m && in_mm) t.Fail(mm_key, fmt::format("is also given as {}; give it once", m_key));
+  si = si || in_m.has_value();
+  mm = mm || in_mm.has_value();
+  if (in_mm) return *in_mm * units::kMm;
+  return in_m;
 }
 
-void ReadMotionTable(TableReader& r, CharMotion& m) {
-  auto t = r.Sub("motion");
-  if (!t.present()) r.Fail("motion", "is required for kind = \"characterization\": a [motion] table, or motion = \"triangular\" | \"sine\"");
-  m.f = t.RequiredNumber("frequency_hz", 1e-3, 1e3);
-  auto vel = t.OptionalNumber("velocity_amplitude_mm_s", 1e-6, 1e7);
-  auto amp = t.OptionalNumber("amplitude_mm", 1e-6, 1e5);
-  if (vel.has_value() == amp.has_value())
-    t.Fail(vel ? "amplitude_mm" : "velocity_amplitude_mm_s", "give exactly one of velocity_amplitude_mm_s and amplitude_mm");
-  m.X = amp ? *amp * units::kMm : *vel * units::kMm / (2 * M_PI * m.f);
+// Sine and triangular: exactly two of frequency, amplitude and velocity (triangular: the
+// constant speed, period 4X/v; sine: the peak velocity X ω), in one set of units.
+void ReadPeriodicMotion(TableReader& t, CharMotion& m) {
+  bool mm = false;
+  const auto amp = MetresOrMm(t, "amplitude_m", "amplitude_mm", 10.0, m.si, mm);
+  const auto vel = MetresOrMm(t, "velocity_m_s", "velocity_amplitude_mm_s", 100.0, m.si, mm);
+  const auto freq = t.OptionalNumber("frequency_hz", 1e-4, 1e3);
+  if (m.si && mm) t.Fail(t.Has("amplitude_mm") ? "amplitude_mm" : "velocity_amplitude_mm_s",
+                         "give the motion in m (amplitude_m, velocity_m_s) or in mm (amplitude_mm, velocity_amplitude_mm_s), not both");
+  if (amp.has_value() + vel.has_value() + freq.has_value() != 2)
+    t.Fail(freq ? (amp ? "velocity_m_s" : "amplitude_m") : "frequency_hz",
+           "give exactly two of frequency_hz, the amplitude (amplitude_m or amplitude_mm) and the velocity "
+           "(velocity_m_s or velocity_amplitude_mm_s)");
+  if (freq) m.f = *freq;
+  else m.f = m.triangular ? *vel / (4.0 * *amp) : *vel / (2 * M_PI * *amp);
+  if (amp) m.X = *amp;
+  else m.X = m.triangular ? *vel / (4.0 * m.f) : *vel / (2 * M_PI * m.f);
+  if (m.triangular && t.Has("ramp_cycles")) t.Fail("ramp_cycles", "is for type = \"sine\" only");
+  if (!m.triangular) m.ramp = static_cast<int>(t.Integer("ramp_cycles", 2, 0, 1000));
   m.cycles = static_cast<int>(t.Integer("cycles", 6, 1, 100000));
-  m.ramp = static_cast<int>(t.Integer("ramp_cycles", 2, 0, 1000));
-  m.command = t.Number("command", 0.0, -1e3, 1e3);
-  t.CheckUnknown();
+  m.settle = t.Number("settle_fraction", 0.5, 0.0, 0.95);
 }
 
-// Two layouts: a [motion] table (sine, seed 000) or top-level keys with motion = "triangular" |
-// "sine" | "record" (seed 003). See the header.
+// The keys a characterization motion has, which once were top-level keys.
+constexpr const char* kMotionKeys[] = {"amplitude_m", "amplitude_mm", "velocity_m_s", "velocity_amplitude_mm_s",
+                                       "frequency_hz", "current_A", "command", "temperature_C", "cycles",
+                                       "ramp_cycles", "settle_fraction", "record", "variable", "time_variable", "dt_s"};
+
+// The motion is the [motion] table; a string `motion` or a motion key at top level is the old
+// top-level layout, refused with how to write it as a table.
+void RefuseTopLevelMotion(const Scenario& s) {
+  if (const auto* n = s.root.get("motion"); n && !n->is_table())
+    throw ConfigError::At(s.path, "motion", ShowNode(*n),
+                          fmt::format("a characterization motion is the [motion] table: write the shape as motion.type "
+                                      "([motion] then type = {}) and the other motion keys under [motion] with it",
+                                      ShowNode(*n)));
+  for (const char* k : kMotionKeys)
+    if (const auto* n = s.root.get(k))
+      throw ConfigError::At(s.path, k, ShowNode(*n),
+                            fmt::format("is a motion key: a characterization motion is the [motion] table; write it as "
+                                        "motion.{0} ([motion] then {0} = {1}; on the command line --set motion.{0}={1})",
+                                        k, ShowNode(*n)));
+}
+
 CharMotion ReadMotion(const Scenario& s, TableReader& r) {
+  RefuseTopLevelMotion(s);
+  auto t = r.Sub("motion");
+  if (!t.present()) r.Fail("motion", "is required for kind = \"characterization\": a [motion] table");
   CharMotion m;
-  m.flat = s.root["motion"].is_string();
-  m.is_record = m.flat && s.root["motion"].value<std::string>() == std::optional<std::string>("record");
-  if (m.is_record) ReadRecordMotion(s, r, m);
-  else if (m.flat) ReadFlatMotion(r, m);
-  else ReadMotionTable(r, m);
+  const std::string type = t.String("type", "sine", {"sine", "triangular", "record"});
+  m.is_record = type == "record";
+  m.triangular = type == "triangular";
+  if (m.is_record) ReadRecordMotion(s, t, m);
+  else ReadPeriodicMotion(t, m);
+  if (t.Has("current_A") && t.Has("command")) t.Fail("command", "is also given as current_A; give the damper command once");
+  m.command = t.Number(t.Has("current_A") ? "current_A" : "command", 0.0, -1e3, 1e3);
+  m.temperature = t.OptionalNumber("temperature_C", -60.0, 200.0);
+  if (m.is_record) m.si = true;
+  t.CheckUnknown();
   return m;
 }
 
-// The imposed motion at time t.
-Motion MotionAt(const CharMotion& m, double t) {
-  if (m.is_record) {
-    const auto& rt = m.rec_t;
-    const auto& rx = m.rec_x;
-    const auto it = std::upper_bound(rt.begin(), rt.end(), t);
-    const std::size_t b = std::clamp<std::size_t>(static_cast<std::size_t>(it - rt.begin()), 1, rt.size() - 1);
-    const double h = rt[b] - rt[b - 1], v = (rx[b] - rx[b - 1]) / h;
-    const double s01 = std::clamp((t - rt[b - 1]) / h, 0.0, 1.0);
-    return Motion{rx[b - 1] + s01 * (rx[b] - rx[b - 1]), v, 0.0};
-  }
-  const double f = m.f, X = m.X;
-  if (m.triangular) {
-    // x = X tri(t/T): 0 → X over T/4, → −X at 3T/4, → 0 at T; v = ±4 X f.
-    const double ph = t * f - std::floor(t * f);
-    const double v = 4.0 * X * f;
-    if (ph < 0.25) return Motion{4.0 * X * ph, v, 0.0};
-    if (ph < 0.75) return Motion{X * (2.0 - 4.0 * ph), -v, 0.0};
-    return Motion{X * (4.0 * ph - 4.0), v, 0.0};
-  }
-  // amplitude taper a(t) = (1 − cos(π t / t_ramp))/2 during the ramp, 1 after.
-  const double w = 2 * M_PI * f, t_ramp = m.ramp / f;
-  double a = 1.0, da = 0.0;
-  if (t < t_ramp) {
-    a = 0.5 * (1 - std::cos(M_PI * t / t_ramp));
-    da = 0.5 * M_PI / t_ramp * std::sin(M_PI * t / t_ramp);
-  }
-  return Motion{a * X * std::sin(w * t), X * (da * std::sin(w * t) + a * w * std::cos(w * t)), 0.0};
-}
-
-// The recorded channels of the test.
-struct CharChannels {
-  Recording rec;
-  Recording::Channel ct, cx, cv, cf, cm, ci, cc;
-  CharChannels() {
-    ct = rec.Add("t", "s", "time");
-    cx = rec.Add("xm", "m", "imposed damper displacement");
-    cv = rec.Add("vm", "m/s", "imposed damper velocity");
-    cf = rec.Add("fd", "N", "damper force");
-    cm = rec.Add("fm", "N", "measured damper force");
-    ci = rec.Add("i_cmd", "A", "damper command");
-    cc = rec.Add("i_coil", "A", "damper coil current");
-  }
-};
-
-// Drives the damper through the motion for `steps` steps, its substeps on the interpolated
-// motion; returns the stop reason.
-std::string DriveDamper(const CharMotion& m, dampers::Damper& damper, int substeps, const TimeBase& tb, Tick steps,
-                        const RunOptions& o, CharChannels& ch) {
-  Recording& rec = ch.rec;
-  rec.Reserve(static_cast<std::size_t>(steps + 1));
-  auto record = [&](Tick k, const Motion& mo) {
-    rec.Set(ch.ct, tb.TimeOf(k));
-    rec.Set(ch.cx, mo.x);
-    rec.Set(ch.cv, mo.v);
-    rec.Set(ch.cf, damper.force());
-    rec.Set(ch.cm, damper.force());
-    rec.Set(ch.ci, m.command);
-    rec.Set(ch.cc, damper.current());
-    rec.Commit();
-  };
-  damper.Reset();
-  Motion m0 = MotionAt(m, 0.0);
-  record(0, m0);
-  for (Tick k = 1; k <= steps; ++k) {
-    Motion m1 = MotionAt(m, tb.TimeOf(k));
-    for (int j = 1; j <= substeps; ++j) {
-      damper.Advance(tb.dt() / substeps, Lerp(m0, m1, (j - 1.0) / substeps), Lerp(m0, m1, static_cast<double>(j) / substeps),
-                     m.command);
-    }
-    m0 = m1;
-    record(k, m1);
-    if (!damper.healthy() || !std::isfinite(damper.force())) return "failsafe:nonfinite";
-    if (o.stop_flag && o.stop_flag->load()) return o.stop_flag->load();
-  }
-  return "completed";
+// The prescribed motion of the loop's substructure (hybrid/prescribed_motion.h).
+hybrid::MotionProfile ProfileOf(const CharMotion& m) {
+  hybrid::MotionProfile p;
+  p.shape = m.is_record ? hybrid::MotionProfile::Shape::kRecord
+            : m.triangular ? hybrid::MotionProfile::Shape::kTriangular
+                           : hybrid::MotionProfile::Shape::kSine;
+  p.frequency_hz = m.f;
+  p.amplitude_m = m.X;
+  p.ramp_cycles = m.ramp;
+  p.record_t_s = m.rec_t;
+  p.record_x_m = m.rec_x;
+  return p;
 }
 
 // Energy dissipated over the last full period T: ∫ F v dt over [t_end − T, t_end] by the
 // trapezoid rule on the recorded power, the partial first interval interpolated linearly (the
 // window need not start on a sample). Exact to O(h²), spectrally accurate for periodic loops.
-double EnergyOfLastPeriod(const CharChannels& ch, const TimeBase& tb, Tick steps, double f) {
+double EnergyOfLastPeriod(std::span<const double> F, std::span<const double> V, const TimeBase& tb, Tick steps, double f) {
   double work = 0.0;
-  auto F = ch.rec.data(ch.cf), V = ch.rec.data(ch.cv);
   const double T = 1.0 / f, dt = tb.dt();
-  const std::size_t n = ch.rec.size();
+  const std::size_t n = F.size();
   const double start = tb.TimeOf(steps) - T;
   for (std::size_t k = 1; k < n; ++k) {
     const double ta = tb.TimeOf(static_cast<Tick>(k - 1)), tb2 = tb.TimeOf(static_cast<Tick>(k));
@@ -236,13 +198,16 @@ nlohmann::json MotionJson(const CharMotion& m) {
   if (m.is_record)
     return {{"type", "record"}, {"record", m.rec_file}, {"variable", m.rec_var}, {"samples", m.rec_x.size()},
             {"record_duration_s", m.rec_t.back()}, {"max_abs_displacement_m", m.X}, {"current_A", m.command}};
-  if (m.flat) {
+  if (m.si) {
     nlohmann::json j = {{"type", m.triangular ? "triangular" : "sine"}, {"amplitude_m", m.X}, {"frequency_hz", m.f},
                         {"cycles", m.cycles}, {"current_A", m.command}, {"settle_fraction", m.settle}};
     j["velocity_m_s"] = m.triangular ? 4.0 * m.X * m.f : m.X * w;
     if (!m.triangular) j["ramp_cycles"] = m.ramp;
     return j;
   }
+  if (m.triangular)  // the constant speed 4 X f
+    return {{"type", "triangular"}, {"frequency_hz", m.f}, {"amplitude_mm", m.X / units::kMm},
+            {"velocity_amplitude_mm_s", 4.0 * m.X * m.f / units::kMm}, {"cycles", m.cycles}, {"command", m.command}};
   return {{"frequency_hz", m.f}, {"amplitude_mm", m.X / units::kMm}, {"velocity_amplitude_mm_s", m.X * w / units::kMm},
           {"cycles", m.cycles}, {"ramp_cycles", m.ramp}, {"command", m.command}};
 }
@@ -250,12 +215,12 @@ nlohmann::json MotionJson(const CharMotion& m) {
 // Steady force: mean |F| over the constant-velocity parts. Triangular: the samples of each
 // segment between reversals (t = 0, T/4, 3T/4, ...) after the first settle_fraction of it.
 // Sine: the samples of the full-amplitude cycles where |v| >= 0.9 of the peak velocity.
-nlohmann::json SteadyForceJson(const CharMotion& m, const CharChannels& ch, double t_end) {
+nlohmann::json SteadyForceJson(const CharMotion& m, const Recording& rec, double t_end) {
   const double period = 1.0 / m.f, t_ramp = m.ramp / m.f, w = 2 * M_PI * m.f;
-  auto F = ch.rec.data(ch.cf), V = ch.rec.data(ch.cv), Tt = ch.rec.data(ch.ct);
+  auto F = rec.data(rec.Find("fd")), V = rec.data(rec.Find("vm")), Tt = rec.data(rec.Find("t"));
   double sum = 0, up = 0, down = 0;
   long n = 0, nu = 0, nd = 0;
-  for (std::size_t k = 1; k < ch.rec.size(); ++k) {
+  for (std::size_t k = 1; k < rec.size(); ++k) {
     const double t = Tt[k];
     bool use;
     if (m.triangular) {
@@ -277,16 +242,17 @@ nlohmann::json SteadyForceJson(const CharMotion& m, const CharChannels& ch, doub
           {"steady_force_up_N", nu ? up / nu : 0.0}, {"steady_force_down_N", nd ? down / nd : 0.0}};
 }
 
-// summary.json `damper`: the model and command; for the top-level layout the steady forces; for
-// the BMM its temperature (and, top-level, its parameter set and yield stress).
+// summary.json `damper` (a motion in m or a record): the model and command; for a periodic
+// motion the steady forces; for the BMM its temperature (and, periodic, its parameter set and
+// yield stress).
 nlohmann::json DamperJson(const Scenario& s, const CharMotion& m, const std::string& model, dampers::BmmDamper* bmm,
-                          const CharChannels& ch, double t_end) {
+                          const Recording& rec, double t_end) {
   nlohmann::json d = {{"model", model}, {"current_A", m.command}};
   if (m.is_record) {
     if (bmm) d["temperature_C"] = bmm->temperature_C();
     return d;
   }
-  d.update(SteadyForceJson(m, ch, t_end));
+  d.update(SteadyForceJson(m, rec, t_end));
   if (bmm) {
     d["temperature_C"] = bmm->temperature_C();
     const auto set = s.root["damper"]["parameters"].value<std::string>();
@@ -296,61 +262,131 @@ nlohmann::json DamperJson(const Scenario& s, const CharMotion& m, const std::str
   return d;
 }
 
-}  // namespace
+// What the scenario asks for, every key read (throws ConfigError).
+struct CharSetup {
+  const Scenario* scenario = nullptr;
+  double rate = 1000.0;
+  CharMotion m;
+  std::string model;
+  int substeps = 1;
+  Tick steps = 0;
+};
 
-RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
+CharSetup ReadCharacterization(const Scenario& s) {
   TableReader r(&s.root, s.path, "");
   r.String("name", "");
   r.String("description", "");
   r.String("kind", "characterization", {"characterization"});
-  const double rate = r.Number("rate_hz", 1000.0, 10.0, 1e6);
-  const CharMotion m = ReadMotion(s, r);
-  std::string model;
-  int substeps = 1;
+  CharSetup c;
+  c.scenario = &s;
+  c.rate = r.Number("rate_hz", 1000.0, 10.0, 1e6);
+  c.m = ReadMotion(s, r);
   const bool damper_temperature = r.Sub("damper").Has("temperature_C");
-  auto damper = BuildDamper(s, r.Sub("damper"), &model, &substeps);
+  auto damper = BuildDamper(s, r.Sub("damper"), &c.model, &c.substeps);
   r.CheckUnknown();
-  auto* bmm = dynamic_cast<dampers::BmmDamper*>(damper.get());
-  if (m.temperature) {
-    if (!bmm) r.Fail("temperature_C", fmt::format("needs damper.model = \"bmm\" (model \"{}\" has no temperature)", model));
-    if (damper_temperature) r.Fail("temperature_C", "is also given as damper.temperature_C; give it once");
-    bmm->set_temperature_C(*m.temperature);
+  if (c.m.temperature) {
+    if (!dynamic_cast<dampers::BmmDamper*>(damper.get()))
+      r.Fail("motion.temperature_C", fmt::format("needs damper.model = \"bmm\" (model \"{}\" has no temperature)", c.model));
+    if (damper_temperature) r.Fail("motion.temperature_C", "is also given as damper.temperature_C; give it once");
   }
+  const TimeBase tb(c.rate);
+  c.steps = tb.StepsIn((c.m.ramp + c.m.cycles) / c.m.f);
+  if (c.steps < 4)
+    r.Fail("motion", fmt::format("the motion lasts {} steps at {} Hz; it needs at least 4", c.steps, c.rate));
+  return c;
+}
 
-  TimeBase tb(rate);
-  const Tick steps = tb.StepsIn((m.ramp + m.cycles) / m.f);
-  if (steps < 4) r.Fail(m.flat ? "amplitude_m" : "motion", fmt::format("the motion lasts {} steps at {} Hz; it needs at least 4", steps, rate));
-  CharChannels ch;
-  auto t0 = std::chrono::steady_clock::now();
-  const std::string reason = DriveDamper(m, *damper, substeps, tb, steps, o, ch);
-  double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  auto peak = [&](Recording::Channel c) { return analysis::PeakAbs(ch.rec.data(c)); };
-  const bool energy = reason == "completed" && !m.is_record;
-  const double work = energy ? EnergyOfLastPeriod(ch, tb, steps, m.f) : 0.0;
-  RunResult res;
-  res.summary = SummaryHeader(s, "characterization");
-  auto& j = res.summary;
-  j["rate_hz"] = rate;
-  j["duration_s"] = tb.TimeOf(steps);
-  j["steps"] = steps;
-  j["test"] = {{"damper", model}, {"damper_substeps", substeps}};
+// The parts of the test (hybrid/hybrid_test.h): the prescribed motion as the substructure, the
+// damper with direct coupling at a unit interface scale, the held command; no failsafe limit
+// but a non-finite force, which stops the test at once.
+struct CharBuilt {
+  hybrid::TestParts parts;
+  dampers::BmmDamper* bmm = nullptr;
+};
+
+CharBuilt MakeCharParts(const CharSetup& c) {
+  const Scenario& s = *c.scenario;
+  CharBuilt b;
+  hybrid::TestParts& p = b.parts;
+  p.time = TimeBase(c.rate);
+  p.steps = c.steps;
+  p.substructure = std::make_unique<hybrid::PrescribedMotion>(ProfileOf(c.m), p.time);
+  std::string model;
+  p.damper = BuildDamper(s, TableReader(s.root["damper"].as_table(), s.path, "damper"), &model, &p.damper_substeps);
+  b.bmm = dynamic_cast<dampers::BmmDamper*>(p.damper.get());
+  if (c.m.temperature) b.bmm->set_temperature_C(*c.m.temperature);
+  p.semi_active = std::make_unique<hybrid::HeldCurrent>(c.m.command);
+  p.scaling = {1.0, 1.0};
+  p.failsafe.detect_instability = false;
+  p.safe_ramp_s = 0.0;
+  p.channels = hybrid::CharacterizationChannels();
+  return b;
+}
+
+// summary.json of a finished test.
+nlohmann::json CharSummary(const CharSetup& c, const hybrid::HybridTest& test, dampers::BmmDamper* bmm,
+                           const std::string& mode) {
+  const Scenario& s = *c.scenario;
+  const CharMotion& m = c.m;
+  const Recording& rec = test.recording();
+  const TimeBase tb(c.rate);
+  const std::string reason(test.stop().reason);
+  auto data = [&](const char* n) { return rec.data(rec.Find(n)); };
+  auto peak = [&](const char* n) { return analysis::PeakAbs(data(n)); };
+  nlohmann::json j = SummaryHeader(s, "characterization", mode);
+  j["rate_hz"] = c.rate;
+  j["duration_s"] = tb.TimeOf(c.steps);
+  j["steps"] = c.steps;
+  j["test"] = {{"damper", c.model}, {"damper_substeps", test.parts().damper_substeps}};
   j["motion"] = MotionJson(m);
-  j["stop"] = {{"reason", reason}, {"time_s", ch.rec.size() ? ch.rec.data(ch.ct).back() : 0.0}};
-  j["peaks"] = {{"damper_force_kN", peak(ch.cf) / units::kKN}, {"damper_force_N", peak(ch.cf)},
-                {"damper_velocity_mm_s", peak(ch.cv) / units::kMm}, {"damper_stroke_mm", peak(ch.cx) / units::kMm}};
-  if (energy) {
-    const double w = 2 * M_PI * m.f;
+  j["stop"] = {{"reason", reason}, {"time_s", rec.size() ? data("t").back() : 0.0}};
+  j["peaks"] = {{"damper_force_kN", peak("fd") / units::kKN}, {"damper_force_N", peak("fd")},
+                {"damper_velocity_mm_s", peak("vm") / units::kMm}, {"damper_stroke_mm", peak("xm") / units::kMm}};
+  if (reason == "completed" && !m.is_record) {
+    const double work = EnergyOfLastPeriod(data("fd"), data("vm"), tb, c.steps, m.f);
     j["energy_per_cycle_J"] = work;
-    if (!m.triangular) j["equivalent_damping_N_s_per_m"] = work / (M_PI * w * m.X * m.X);
+    if (!m.triangular) {
+      const double w = 2 * M_PI * m.f;
+      j["equivalent_damping_N_s_per_m"] = work / (M_PI * w * m.X * m.X);
+    }
   }
-  if (m.is_record || m.flat) j["damper"] = DamperJson(s, m, model, bmm, ch, tb.TimeOf(steps));
-  j["timing"] = {{"wall_s", wall}};
+  if (m.si) j["damper"] = DamperJson(s, m, c.model, bmm, rec, tb.TimeOf(c.steps));
+  return j;
+}
+
+}  // namespace
+
+RunResult RunCharacterization(const Scenario& s, const RunOptions& o) {
+  const CharSetup c = ReadCharacterization(s);
+  CharBuilt built = MakeCharParts(c);
+  dampers::BmmDamper* bmm = built.bmm;
+  runtime::ParameterRegistry params;  // the live view's `current_scale`
+  hybrid::HybridTest test(std::move(built.parts));
+  if (o.live)
+    test.SetCurrentScale(params.Add("current_scale", "1", "multiplier on the held damper command (1: as given)", 1.0, 0.0, 2.0));
+  test.WatchStopFlag(o.stop_flag);
+  RemoteLab* remote = ConnectLab(test, o, c.rate);  // --mode lab: the specimen in `rths lab`
+  auto t0 = std::chrono::steady_clock::now();
+  StepLoop loop(o, s, c.rate, test.recording(), o.live ? LiveHooksFor(test, &params) : LiveHooks{});
+  loop.Run([&] { return test.Step(); }, [&](const char* why) { test.RequestStop(why); }, test.capacity(),
+           static_cast<std::uint64_t>(c.steps));
+  if (remote) remote->Close();
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const std::string reason(test.stop().reason);
+  RunResult res;
+  res.summary = CharSummary(c, test, bmm, o.mode);
+  res.summary["timing"] = {{"wall_s", wall}};
+  if (remote) res.summary["lab"] = LabJson(remote->client().stats(), o.lab);
   res.exit_code = reason == "completed" ? 0 : 3;
-  // scenario_file added: the other runners record it too.
-  WriteRunFiles(o, ch.rec, {s.name, rate, {{"kind", "characterization"}, {"stop_reason", reason}, {"scenario_file", s.path}}},
-                res);
+  runtime::SignalFileInfo sfi{s.name, c.rate,
+                              {{"kind", "characterization"}, {"mode", o.mode}, {"stop_reason", reason}, {"scenario_file", s.path}}};
+  loop.Report(res.summary, sfi);
+  WriteRunFiles(o, test.recording(), sfi, res);
+  loop.FinishJournal(reason, o.write_signals && !o.out_dir.empty());
   return res;
 }
+
+LabRig CharacterizationLabRig(const Scenario& s) { return PartsLabRig(MakeCharParts(ReadCharacterization(s)).parts); }
 
 std::string FormatCharacterizationSummary(const nlohmann::json& j) {
   std::string out;
@@ -361,7 +397,7 @@ std::string FormatCharacterizationSummary(const nlohmann::json& j) {
                        mo["record"].get<std::string>(), mo["variable"].get<std::string>(),
                        mo["samples"].get<std::size_t>(), mo["record_duration_s"].get<double>(),
                        mo["max_abs_displacement_m"].get<double>() * 1e3, mo["current_A"].get<double>());
-  } else if (mo.contains("type")) {  // top-level motion layout (seed 003)
+  } else if (mo.contains("amplitude_m")) {  // a motion given in m (seed 003)
     const bool tri = mo["type"] == "triangular";
     out += fmt::format("{}: damper {} alone, {} {}, {:.3f} mm, {:.3f} A, {} cycles\n",
                        j["scenario"].get<std::string>(), j["test"]["damper"].get<std::string>(),
@@ -370,9 +406,11 @@ std::string FormatCharacterizationSummary(const nlohmann::json& j) {
                        tri ? "triangular" : "sine", mo["amplitude_m"].get<double>() * 1e3,
                        mo["current_A"].get<double>(), mo["cycles"].get<int>());
   } else {
-    out += fmt::format("{}: damper {} alone, {} Hz sine, {:.1f} mm/s peak velocity ({:.3f} mm), {} cycles\n",
+    const bool tri = mo.value("type", "") == "triangular";
+    out += fmt::format("{}: damper {} alone, {} Hz {}, {:.1f} mm/s {} ({:.3f} mm), {} cycles\n",
                        j["scenario"].get<std::string>(), j["test"]["damper"].get<std::string>(),
-                       mo["frequency_hz"].get<double>(), mo["velocity_amplitude_mm_s"].get<double>(),
+                       mo["frequency_hz"].get<double>(), tri ? "triangular" : "sine",
+                       mo["velocity_amplitude_mm_s"].get<double>(), tri ? "constant speed" : "peak velocity",
                        mo["amplitude_mm"].get<double>(), mo["cycles"].get<int>());
   }
   out += fmt::format("stop: {} at {:.3f} s\n", j["stop"]["reason"].get<std::string>(), j["stop"]["time_s"].get<double>());
