@@ -15,6 +15,8 @@
 #include <numbers>
 
 #include "rths/actuators/first_order_delay_actuator.h"
+#include "rths/compensation/lehigh_inverse_compensation.h"
+#include "rths/control/semi_active.h"
 #include "rths/core/error.h"
 #include "rths/core/units.h"
 #include "rths/excitation/track_irregularity.h"
@@ -64,11 +66,12 @@ bool IsRailHil(const Scenario& s) {
   return k && *k == "rail_hil";
 }
 
-RailHilSetup ReadRailHil(const Scenario& scen) {
-  RailHilSetup c;
-  c.scenario = scen;
-  Scenario& s = c.scenario;
-  TableReader r(&s.root, s.path, "");
+namespace {
+
+// Top-level keys: rate, duration, the semi-active chain and the inverse model (its file is checked
+// whichever chain runs: the defaults name shipped files).
+void ReadRunKeys(TableReader& r, RailHilSetup& c) {
+  const Scenario& s = c.scenario;
   r.String("name", "");
   r.String("description", "");
   r.String("kind", "rail_hil", {"rail_hil"});
@@ -78,6 +81,7 @@ RailHilSetup ReadRailHil(const Scenario& scen) {
   if (c.settle_s >= c.duration_s)
     throw ConfigError::At(s.path, "settle_s", fmt::format("{}", c.settle_s),
                           fmt::format("must be below duration_s ({})", c.duration_s));
+  c.control = r.String("control", "skyhook", {"skyhook", "clipped_optimal", "passive_off", "passive_on"});
   c.inverse = r.String("inverse", "tf_bpnn", {"lookup", "tf_bpnn"});
   const std::string lookup_file = r.String("lookup_model", "../data/inverse/lookup_table_bmm_45C.json");
   const std::string tf_file = r.String("tf_bpnn_model", "../data/inverse/tf_bpnn_bmm_45C.json");
@@ -88,34 +92,37 @@ RailHilSetup ReadRailHil(const Scenario& scen) {
     throw ConfigError::At(s.path, key, fmt::format("\"{}\"", file),
                           fmt::format("model file not found (looked for {})", c.inverse_file));
   c.temperature_C = r.Number("temperature_C", 45.0, -40.0, 120.0);
+}
 
-  // Specimen: [damper], default the BMM; the top-level temperature_C is its fluid temperature.
-  {
-    auto* t = s.root["damper"].as_table();
-    if (!t) {
-      if (s.root.contains("damper"))
-        throw ConfigError::At(s.path, "damper", "(not a table)", "must be a table");
-      s.root.insert("damper", toml::table{});
-      t = s.root["damper"].as_table();
-    }
-    if (!t->contains("model")) t->insert("model", "bmm");
-    const auto model = (*t)["model"].value<std::string>();
-    if (t->contains("temperature_C"))
-      throw ConfigError::At(s.path, "damper.temperature_C", "(set)",
-                            "use the top-level temperature_C of a rail_hil scenario");
-    if (model && *model == "bmm") {
-      t->insert_or_assign("temperature_C", c.temperature_C);
-    } else if (r.Has("temperature_C")) {
-      throw ConfigError::At(s.path, "temperature_C", fmt::format("{}", c.temperature_C),
-                            fmt::format("only the bmm specimen has a temperature (damper.model = \"{}\")",
-                                        model.value_or("?")));
-    }
-    BuildDamper(s, TableReader(t, s.path, "damper"), &c.specimen_model, &c.specimen_substeps);
-    c.specimen_parameters =
-        (*t)["parameters"].value<std::string>().value_or(c.specimen_model == "bmm" ? "seed003_documented" : "");
-    r.Accept("damper");
+// Specimen: [damper], default the BMM; the top-level temperature_C is its fluid temperature.
+void ReadSpecimen(TableReader& r, RailHilSetup& c) {
+  Scenario& s = c.scenario;
+  auto* t = s.root["damper"].as_table();
+  if (!t) {
+    if (s.root.contains("damper")) throw ConfigError::At(s.path, "damper", "(not a table)", "must be a table");
+    s.root.insert("damper", toml::table{});
+    t = s.root["damper"].as_table();
   }
+  if (!t->contains("model")) t->insert("model", "bmm");
+  const auto model = (*t)["model"].value<std::string>();
+  if (t->contains("temperature_C"))
+    throw ConfigError::At(s.path, "damper.temperature_C", "(set)",
+                          "use the top-level temperature_C of a rail_hil scenario");
+  if (model && *model == "bmm") {
+    t->insert_or_assign("temperature_C", c.temperature_C);
+  } else if (r.Has("temperature_C")) {
+    throw ConfigError::At(s.path, "temperature_C", fmt::format("{}", c.temperature_C),
+                          fmt::format("only the bmm specimen has a temperature (damper.model = \"{}\")",
+                                      model.value_or("?")));
+  }
+  BuildDamper(s, TableReader(t, s.path, "damper"), &c.specimen_model, &c.specimen_substeps);
+  c.specimen_parameters =
+      (*t)["parameters"].value<std::string>().value_or(c.specimen_model == "bmm" ? "seed003_documented" : "");
+  r.Accept("damper");
+}
 
+// [track] and [vehicle] (with the interface's scales).
+void ReadTrackAndVehicle(TableReader& r, RailHilSetup& c) {
   auto tr = r.Sub("track");
   c.track_input = tr.String("input", "sweep", {"sweep", "fra"});
   c.sweep_f0_hz = tr.Number("f0_hz", 1.5, 0.0, 1000.0);
@@ -128,26 +135,72 @@ RailHilSetup ReadRailHil(const Scenario& scen) {
   auto ve = r.Sub("vehicle");
   c.vehicle = structures::Seed003RailVehicle();
   c.vehicle.speed = ve.Number("speed_km_h", 150.0, 1e-3, 1000.0) / 3.6;
-  // The ×6 of seed 003 Sec. 4.2 is the loop's interface scale (hybrid/loop_parts.h, InterfaceScaling), not the
-  // vehicle's: the key keeps its place in [vehicle] (users' files name it so).
+  // The ×6 of seed 003 Sec. 4.2 and the stroke scale are the loop's interface scales
+  // (hybrid/loop_parts.h, InterfaceScaling), not the vehicle's: the keys keep their place in
+  // [vehicle] (users' files name force_scale so).
   c.scaling.force = ve.Number("force_scale", 6.0, 0.0, 1e6);
+  c.scaling.displacement = ve.Number("stroke_scale", 1.0, 1e-6, 1e6);
   ve.CheckUnknown();
-  c.vehicle.Validate(s.path, "vehicle");
+  c.vehicle.Validate(c.scenario.path, "vehicle");
+}
 
+// [skyhook] and [clipped_optimal]: the parameters of both chains are checked whichever runs.
+void ReadControllers(TableReader& r, RailHilSetup& c) {
   auto sk = r.Sub("skyhook");
   c.skyhook.c_sky = sk.Number("c_sky_N_s_per_m", 7e4, 0.0, 1e9);
   c.skyhook.highpass_hz = sk.Number("highpass_hz", 0.05, 1e-6, 1e3);
   c.skyhook.highpass_order = static_cast<int>(sk.Integer("highpass_order", 2, 1, 2));
   c.skyhook.max_force = sk.Number("max_force_N", 0.0, 0.0, 1e9);
   sk.CheckUnknown();
-  c.skyhook.Validate(s.path, "skyhook");
+  c.skyhook.Validate(c.scenario.path, "skyhook");
 
+  auto co = r.Sub("clipped_optimal");
+  const std::string file = co.String("design", "../data/compositions/rail_mr200kn_lehigh.toml");
+  c.max_current_A = co.Number("max_current_A", 2.5, 1e-6, 100.0);
+  co.CheckUnknown();
+  if (c.control != "clipped_optimal") return;
+  c.clipped_design_file = Resolve(c.scenario, file);
+  if (!fs::exists(c.clipped_design_file))
+    throw ConfigError::At(c.scenario.path, "clipped_optimal.design", fmt::format("\"{}\"", file),
+                          fmt::format("design file not found (looked for {})", c.clipped_design_file));
+  toml::table design;
+  try {
+    design = toml::parse_file(c.clipped_design_file);
+  } catch (const toml::parse_error& e) {
+    throw ConfigError::At(c.scenario.path, "clipped_optimal.design", fmt::format("\"{}\"", file),
+                          fmt::format("not a TOML file: {}", e.description()));
+  }
+  // The [lqg] table of the design file (scripts/compositions/rail_mr200kn_scales.py writes it);
+  // the vehicle, the force scale and the period are this test's.
+  TableReader lq(design["lqg"].as_table(), c.clipped_design_file, "lqg");
+  c.lqg.accel_weight = lq.RequiredNumber("accel_weight", 1e-300, 1e300);
+  c.lqg.force_weight = lq.RequiredNumber("force_weight", 1e-300, 1e300);
+  c.lqg.accelerometer_noise = lq.RequiredNumber("accelerometer_noise_m_s2", 1e-300, 1e300);
+  c.lqg.stroke_noise = lq.RequiredNumber("stroke_noise_m", 1e-300, 1e300);
+}
+
+// [servo]: the transfer system between the vehicle's stroke and the specimen.
+void ReadServo(TableReader& r, RailHilSetup& c) {
   auto sv = r.Sub("servo");
-  c.servo_model = sv.String("model", "first_order_delay", {"first_order_delay", "none"});
+  c.servo_model = sv.String("model", "first_order_delay", {"first_order_delay", "lehigh", "none"});
   c.servo_tau_s = sv.Number("tau_ms", 5.0, 1e-3, 1e4) * 1e-3;
   c.servo_delay_s = sv.Number("delay_ms", 2.0, 0.0, 1e4) * 1e-3;
+  if (c.servo_model == "lehigh") {
+    for (const char* k : {"tau_ms", "delay_ms"})
+      if (sv.Has(k))
+        sv.Fail(k, "is set by the Lehigh actuator (seed 002 Eq. 17-18, actuators::LehighActuatorParams)");
+    const auto lp = actuators::LehighActuatorParams();
+    c.servo_tau_s = lp.tau;
+    c.servo_delay_s = lp.delay;
+  }
+  c.compensation = sv.String("compensation", "none", {"none", "lehigh_inverse"});
+  c.alpha_delay_s = sv.Number("alpha_delay_ms", 29.0 / 1.024, 1e-3, 1e4) * 1e-3;
+  if (c.servo_model == "none") c.compensation = "none";  // direct coupling: command = target
   sv.CheckUnknown();
+}
 
+// [sensors], [current_controller] and [coil] (the skyhook chain's current loop).
+void ReadSensorsAndCurrentLoop(TableReader& r, RailHilSetup& c) {
   auto se = r.Sub("sensors");
   c.load_cell_noise_N = se.Number("load_cell_noise_N", 1.0, 0.0, 1e6);
   c.accelerometer_noise_m_s2 = se.Number("accelerometer_noise_m_s2", 0.005, 0.0, 1e3);
@@ -162,14 +215,17 @@ RailHilSetup ReadRailHil(const Scenario& scen) {
   c.current_controller.integral_time_unit =
       cc.Number("integral_time_unit_s", c.current_controller.integral_time_unit, 1e-6, 1.0);
   cc.CheckUnknown();
-  c.current_controller.Validate(s.path, "current_controller");
+  c.current_controller.Validate(c.scenario.path, "current_controller");
   auto co = r.Sub("coil");
   c.coil.resistance = co.Number("resistance_ohm", c.coil.resistance, 1e-6, 1e6);
   c.coil.inductance = co.Number("inductance_H", c.coil.inductance, 1e-9, 1e3);
   co.CheckUnknown();
-  // Failsafe, damper side: no limits unless the scenario gives the rig's (the seed gives none);
-  // the tracking and oscillation watches with their defaults. The track's band: the top of the
-  // sweep, or the FRA alignment's low-pass.
+}
+
+// Failsafe, damper side: no limits unless the scenario gives the rig's (the seed gives none);
+// the tracking and oscillation watches with their defaults. The track's band: the top of the
+// sweep, or the FRA alignment's low-pass.
+void ReadRailFailsafe(TableReader& r, RailHilSetup& c) {
   auto fsr = r.Sub("failsafe");
   auto& fc = c.failsafe;
   constexpr double kInf = std::numeric_limits<double>::infinity();
@@ -181,6 +237,21 @@ RailHilSetup ReadRailHil(const Scenario& scen) {
   const double band = c.track_input == "sweep" ? std::max(c.sweep_f0_hz, c.sweep_f1_hz) : c.fra.lowpass_hz;
   ReadFailsafeWatchKeys(fsr, fc, band, c.rate_hz, fc.force_N);
   fsr.CheckUnknown();
+}
+
+}  // namespace
+
+RailHilSetup ReadRailHil(const Scenario& scen) {
+  RailHilSetup c;
+  c.scenario = scen;
+  TableReader r(&c.scenario.root, c.scenario.path, "");
+  ReadRunKeys(r, c);
+  ReadSpecimen(r, c);
+  ReadTrackAndVehicle(r, c);
+  ReadControllers(r, c);
+  ReadServo(r, c);
+  ReadSensorsAndCurrentLoop(r, c);
+  ReadRailFailsafe(r, c);
   r.CheckUnknown();
   // Everything that can fail is checked here: the inverse model file and the loop parts.
   (void)c.MakeParts();
@@ -210,8 +281,10 @@ std::vector<double> MakeTrack(const RailHilSetup& c, double dt, Tick steps) {
   return track;
 }
 
-// The rail test's names of the loop's interface channels (docs/signals.md).
-hybrid::LoopChannels RailChannels() {
+// The rail test's names of the loop's interface channels (docs/signals.md). The skyhook chain
+// records its current loop's i_coil; with a controller chain the specimen's own current driver
+// is the lab's coil current.
+hybrid::LoopChannels RailChannels(bool skyhook) {
   hybrid::LoopChannels ch;
   ch.target = {"d_target", "damper stroke target y_c - y_f"};
   ch.command = {};
@@ -219,7 +292,7 @@ hybrid::LoopChannels RailChannels() {
   ch.velocity = {"d_dot", "damper stroke rate achieved by the servo motor"};
   ch.force_true = {"f_specimen", "true specimen rod force"};
   ch.force_measured = {"f_measured", "load-cell rod force (damper side, before the x6)"};
-  ch.coil_current = {};
+  ch.coil_current = skyhook ? hybrid::ChannelName{} : hybrid::ChannelName{"i_coil", "specimen coil current (its own current driver)"};
   ch.safe_ramp = {};
   return ch;
 }
@@ -244,6 +317,87 @@ std::unique_ptr<hybrid::SkyhookChain> MakeSkyhookChain(const RailHilSetup& c, do
   return std::make_unique<hybrid::SkyhookChain>(std::move(ch));
 }
 
+// The sensors a controller chain reads (y = [a_c, d]), as a part around the rail substructure.
+// The vehicle's step holds the force of t_k (zero-order hold), so after Predict its acceleration
+// is the one at t_{k+1} under the OLD force; the loop then measures the new rod force F_{k+1},
+// which acts on the carbody from t_{k+1} on and is the force in the controller's y. An
+// accelerometer on the carbody reads the acceleration under the force acting at that instant,
+//   a_c(t_{k+1}+) = (−k_s d_{k+1} − s F_{k+1}) / m_c = carbody_acceleration() − s ΔF / m_c,
+// which is the measurement model of control/rail_clipped_optimal.h (a_c with the F of y). This
+// part computes it after Correct (RailVehicleLateral::Accelerations with the corrected force)
+// and adds the accelerometer's noise; every other method is the rail substructure's, so the
+// recorded a_c channel and the skyhook chain's accelerometer (seed 003) are unchanged.
+class ForceConsistentRailSensors final : public hybrid::Substructure {
+ public:
+  ForceConsistentRailSensors(std::unique_ptr<hybrid::RailSubstructure> rail, double noise_m_s2, std::uint64_t seed)
+      : rail_(std::move(rail)), accelerometer_(actuators::SensorParams{noise_m_s2, 0, 0.0, seed}) {}
+  void DeclareChannels(Recording& rec) override {
+    rail_->DeclareChannels(rec);
+    ch_ = rec.Add("a_c_sensed", "m/s^2", "carbody acceleration the controller reads: under the force of t_k+ (its y), with the accelerometer's noise");
+  }
+  void Reset() override {
+    rail_->Reset();
+    accelerometer_.Reset();
+    a_sensed_ = accelerometer_.Measure(0.0);  // at rest
+  }
+  Tick excitation_steps() const noexcept override { return rail_->excitation_steps(); }
+  void Predict(Tick k) noexcept override { rail_->Predict(k); }
+  Motion target() const noexcept override { return rail_->target(); }
+  void Correct(Tick k, double force) noexcept override {
+    rail_->Correct(k, force);
+    const auto& v = rail_->vehicle();
+    // The carbody row of M⁻¹(B u − C v − K y) does not involve y_r.
+    a_sensed_ = accelerometer_.Measure(v.Accelerations(v.state().y, v.state().v, 0.0, -force)(0));
+  }
+  int n_sensed() const noexcept override { return rail_->n_sensed(); }
+  void Sense(std::span<double> y) const noexcept override {
+    rail_->Sense(y);
+    y[0] = a_sensed_;
+  }
+  double response() const noexcept override { return rail_->response(); }
+  bool healthy() const noexcept override { return rail_->healthy(); }
+  void Record(Recording& rec, Tick k) const noexcept override {
+    rail_->Record(rec, k);
+    rec.Set(ch_, a_sensed_);
+  }
+
+ private:
+  std::unique_ptr<hybrid::RailSubstructure> rail_;
+  actuators::DisplacementSensor accelerometer_;
+  double a_sensed_ = 0.0;
+  int ch_ = -1;
+};
+
+// The transfer system of [servo]: seed 003's emulated servo motor, the Lehigh actuator of seed 002
+// (the building's constructors: actuators::LehighActuatorParams, LehighInverseCompensation), or
+// none (direct coupling).
+void MakeTransferSystem(const RailHilSetup& c, double dt, hybrid::TestParts& p) {
+  if (c.servo_model == "none") return;
+  actuators::FirstOrderDelayActuator::Params sp;
+  if (c.servo_model == "lehigh") {
+    sp = actuators::LehighActuatorParams();
+  } else {
+    sp.tau = c.servo_tau_s;
+    sp.delay = c.servo_delay_s;
+  }
+  p.actuator = std::make_unique<actuators::FirstOrderDelayActuator>(sp, dt);
+  if (c.compensation == "lehigh_inverse")
+    p.compensator = std::make_unique<compensation::LehighInverseCompensation>(
+        std::max(1.0, compensation::LehighInverseCompensation::AlphaAtRate(c.rate_hz, c.alpha_delay_s)));
+}
+
+// The controller of a ControllerChain: the rail clipped-optimal LQG (its weights from the design
+// file, the vehicle, the interface's force scale and the period this test's) or a passive current.
+std::unique_ptr<control::Controller> MakeRailController(const RailHilSetup& c, double dt) {
+  if (c.control == "passive_off") return std::make_unique<control::PassiveController>("passive_off", 0.0);
+  if (c.control == "passive_on") return std::make_unique<control::PassiveController>("passive_on", c.max_current_A);
+  control::RailLqgSpec spec = c.lqg;
+  spec.vehicle = c.vehicle;
+  spec.force_scale = c.scaling.force;
+  spec.dt = dt;
+  return control::MakeRailClippedOptimal(spec, c.max_current_A);
+}
+
 }  // namespace
 
 // `rths lab` for this kind: the servo motor, the specimen and the load cell (the skyhook chain
@@ -256,14 +410,9 @@ RailHilSetup::Built RailHilSetup::MakeParts() const {
   const auto steps = static_cast<Tick>(std::llround(duration_s * rate_hz));
   Built b;
   hybrid::TestParts& p = b.parts;
-  p.substructure = std::make_unique<hybrid::RailSubstructure>(std::make_unique<structures::RailVehicleLateral>(vehicle, dt),
-                                                              MakeTrack(*this, dt, steps));
-  if (servo_model == "first_order_delay") {
-    actuators::FirstOrderDelayActuator::Params sp;
-    sp.tau = servo_tau_s;
-    sp.delay = servo_delay_s;
-    p.actuator = std::make_unique<actuators::FirstOrderDelayActuator>(sp, dt);
-  }
+  auto rail = std::make_unique<hybrid::RailSubstructure>(std::make_unique<structures::RailVehicleLateral>(vehicle, dt),
+                                                         MakeTrack(*this, dt, steps));
+  MakeTransferSystem(*this, dt, p);
   p.failsafe = failsafe;
   p.scaling = scaling;
   std::string model;
@@ -273,11 +422,21 @@ RailHilSetup::Built RailHilSetup::MakeParts() const {
   lc.sensor.noise_sigma = load_cell_noise_N;
   lc.sensor.seed = noise_seed;
   p.load_cell = std::make_unique<hybrid::ForceSensorOf<actuators::LoadCell>>(actuators::LoadCell(lc));
-  p.semi_active = MakeSkyhookChain(*this, dt, b);
+  if (control == "skyhook") {
+    p.substructure = std::move(rail);
+    p.semi_active = MakeSkyhookChain(*this, dt, b);
+  } else {
+    // A controller on y = [a_c, d, F_m]: its accelerometer reads a_c with the force in y.
+    p.substructure = std::make_unique<ForceConsistentRailSensors>(std::move(rail), accelerometer_noise_m_s2,
+                                                                  noise_seed + 1);
+    auto controller = MakeRailController(*this, dt);
+    b.controller = controller.get();
+    p.semi_active = std::make_unique<hybrid::ControllerChain>(std::move(controller), p.substructure->n_sensed());
+  }
   p.time = time;
   p.steps = steps;
   p.safe_ramp_s = 0.0;  // the rail test stops at a trip (the servo holds on its own)
-  p.channels = RailChannels();
+  p.channels = RailChannels(control == "skyhook");
   return b;
 }
 
@@ -300,9 +459,10 @@ struct FeasibleTracking {
   double r2 = std::nan(""), i_high = 1.0;
 };
 
-FeasibleTracking TrackFeasible(const RailHilSetup& c, const Recording& rec, std::size_t i0, double i_high) {
+FeasibleTracking TrackFeasible(const RailHilSetup& c, const Recording& rec, std::span<const double> fd, std::size_t i0,
+                               double i_high) {
   FeasibleTracking r;
-  auto fm = rec.data(rec.Find("f_measured")), fd = rec.data(rec.Find("f_desired")), vd = rec.data(rec.Find("d_dot"));
+  auto fm = rec.data(rec.Find("f_measured")), vd = rec.data(rec.Find("d_dot"));
   const std::size_t n = std::min({fm.size(), fd.size(), vd.size()});
   if (n < i0 + 2) return r;
   double v_max = 1e-3;
@@ -337,19 +497,94 @@ FeasibleTracking TrackFeasible(const RailHilSetup& c, const Recording& rec, std:
 
 }  // namespace
 
+namespace {
+
+// A recorded channel, or none (the chains record different channels).
+std::span<const double> Channel(const Recording& rec, const char* name) {
+  const auto c = rec.Find(name);
+  return c < 0 ? std::span<const double>{} : rec.data(c);
+}
+
+nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+// The live view's controls: the operator stop and the skyhook gain `c_sky`, or a controller's
+// `current_scale` and live gains (control/controller.h).
+void DeclareRailLive(const RailHilSetup& c, hybrid::HybridTest& test, RailHilSetup::Built& built,
+                     runtime::ParameterRegistry& params) {
+  if (built.skyhook)
+    built.skyhook->BindGain(params.Add("c_sky", "N s/m",
+                                       "skyhook gain C_sky of Eq. (20): desired force = C_sky x carbody velocity estimate",
+                                       c.skyhook.c_sky, 0.0, std::max(10.0 * c.skyhook.c_sky, 1e5)));
+  if (!built.controller) return;
+  test.SetCurrentScale(params.Add("current_scale", "1",
+                                  "multiplier on the controller's current command (1: as designed; 0: passive-off)",
+                                  1.0, 0.0, 2.0));
+  for (const control::LiveGain& g : built.controller->live_gains())
+    built.controller->BindGain(g.name, params.Add(g.name, g.unit, g.description, g.design, g.min, g.max));
+}
+
+// summary.json `composition` (only for a test with a part seed 003 does not have): the chain,
+// the interface's scales, the transfer system, and the interface's tracking — the achieved
+// stroke d against its target d_target (damper side), as Eq. (21) does for the force.
+nlohmann::json CompositionJson(const RailHilSetup& c, const Recording& rec, std::size_t i0) {
+  const auto d = Channel(rec, "d"), dt = Channel(rec, "d_target");
+  const auto st = hybrid::TrackingIndex(d, dt, i0);
+  double peak_err = 0;
+  for (std::size_t i = i0; i < std::min(d.size(), dt.size()); ++i) peak_err = std::max(peak_err, std::abs(d[i] - dt[i]));
+  nlohmann::json j = {{"control", c.control},
+                      {"stroke_scale", c.scaling.displacement},
+                      {"force_scale", c.scaling.force},
+                      {"servo", c.servo_model},
+                      {"compensation", c.compensation},
+                      {"stroke_tracking",
+                       {{"kappa", Num(st.kappa)}, {"rmse_mm", Num(st.rmse * 1e3)}, {"peak_error_mm", peak_err * 1e3},
+                        {"target_rms_mm", Num(Rms(dt, i0) * 1e3)}}},
+                      {"peaks", {{"damper_force_kN", PeakAbs(Channel(rec, "f_specimen")) * 1e-3},
+                                 {"stroke_mm", PeakAbs(d) * 1e3}}}};
+  if (c.compensation == "lehigh_inverse") j["alpha_delay_ms"] = c.alpha_delay_s * 1e3;
+  if (c.control == "clipped_optimal") j["design_file"] = c.clipped_design_file;
+  if (c.control != "skyhook") j["max_current_A"] = c.control == "passive_off" ? 0.0 : c.max_current_A;
+  return j;
+}
+
+// summary.json `tracking`, `carbody` and `peaks` (the desired force is the skyhook chain's
+// f_desired or the controller's f_des, damper side).
+void RailResultJson(const RailHilSetup& c, const Recording& rec, std::size_t i0, double i_high, nlohmann::json& j) {
+  auto ch = [&](const char* n) { return Channel(rec, n); };
+  const auto fd = c.control == "skyhook" ? ch("f_desired") : ch("f_des");
+  const auto tk = hybrid::TrackingIndex(ch("f_measured"), fd, i0);
+  const auto vk = hybrid::TrackingIndex(ch("v_c"), ch("v_c_hat"), i0);
+  const double seed_kappa = SeedKappa(c.inverse, c.temperature_C);
+  const FeasibleTracking ft = TrackFeasible(c, rec, fd, i0, i_high);
+  j["tracking"] = {{"kappa", Num(tk.kappa)}, {"rmse_N", Num(tk.rmse)}, {"window_start_s", c.settle_s},
+                   {"samples", tk.samples}, {"seed_003_kappa", Num(seed_kappa)},
+                   {"kappa_feasible", Num(ft.kappa_feasible)}, {"feasible_fraction", Num(ft.feasible_fraction)},
+                   {"dissipative_fraction", Num(ft.dissipative_fraction)},
+                   {"r2", Num(ft.r2)}, {"feasible_current_A", {0.0, ft.i_high}},
+                   {"desired_force_rms_N", Num(Rms(fd, i0))},
+                   {"measured_force_rms_N", Num(Rms(ch("f_measured"), i0))}};
+  j["carbody"] = {{"velocity_rms_m_s", Num(Rms(ch("v_c"), i0))},
+                  {"velocity_estimate_rms_m_s", Num(Rms(ch("v_c_hat"), i0))},
+                  {"velocity_estimate_r2", Num(vk.kappa)},
+                  {"acceleration_rms_m_s2", Num(Rms(ch("a_c"), i0))}};
+  j["peaks"] = {{"desired_force_N", PeakAbs(fd)}, {"measured_force_N", PeakAbs(ch("f_measured"))},
+                {"current_command_A", PeakAbs(ch("i_cmd"))}, {"current_A", PeakAbs(ch("i_coil"))},
+                {"stroke_mm", PeakAbs(ch("d")) * 1e3}, {"carbody_disp_mm", PeakAbs(ch("y_c")) * 1e3}};
+  if (c.composed()) j["composition"] = CompositionJson(c, rec, i0);
+}
+
+}  // namespace
+
 RunResult RunRailHil(const Scenario& s, const RunOptions& o) {
   const RailHilSetup c = ReadRailHil(s);
   auto t0 = std::chrono::steady_clock::now();
   RailHilSetup::Built built = c.MakeParts();
   const auto steps = static_cast<std::uint64_t>(built.parts.steps);
-  const inverse::InverseModel* inverse = built.inverse;
-  // The live view's controls: the operator stop and the skyhook gain `c_sky`.
-  runtime::ParameterRegistry params;
-  if (o.live)
-    built.skyhook->BindGain(params.Add("c_sky", "N s/m",
-                                       "skyhook gain C_sky of Eq. (20): desired force = C_sky x carbody velocity estimate",
-                                       c.skyhook.c_sky, 0.0, std::max(10.0 * c.skyhook.c_sky, 1e5)));
+  // The feasible band's top current: the inverse model's highest, or the controller's i_max.
+  const double i_high = built.inverse ? built.inverse->i_max() : c.max_current_A;
   hybrid::HybridTest test(std::move(built.parts));
+  runtime::ParameterRegistry params;
+  if (o.live) DeclareRailLive(c, test, built, params);
   test.WatchStopFlag(o.stop_flag);
   RemoteLab* remote = ConnectLab(test, o, c.rate_hz);  // --mode lab: the servo and specimen in `rths lab`
   // Virtual (as fast as possible) or realtime (paced by the clock, journal, live view).
@@ -360,10 +595,7 @@ RunResult RunRailHil(const Scenario& s, const RunOptions& o) {
   const hybrid::StopInfo stop = test.stop();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const Recording& rec = test.recording();
-  auto ch = [&](const char* n) { return rec.data(rec.Find(n)); };
   const auto i0 = static_cast<std::size_t>(std::llround(c.settle_s * c.rate_hz));
-  const auto tk = hybrid::TrackingIndex(ch("f_measured"), ch("f_desired"), i0);
-  const auto vk = hybrid::TrackingIndex(ch("v_c"), ch("v_c_hat"), i0);
 
   RunResult res;
   res.summary = SummaryHeader(s, "rail_hil", o.mode);
@@ -384,23 +616,7 @@ RunResult RunRailHil(const Scenario& s, const RunOptions& o) {
                    : nlohmann::json{{"input", "fra"}, {"seed", c.fra.seed}, {"lowpass_hz", c.fra.lowpass_hz}};
   j["stop"] = {{"reason", std::string(stop.reason)}, {"time_s", stop.time_s}};
   j["failsafe"] = FailsafeSummary(test.parts().failsafe, test.failsafe_watch());
-  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); };
-  const double seed_kappa = SeedKappa(c.inverse, c.temperature_C);
-  const FeasibleTracking ft = TrackFeasible(c, rec, i0, inverse->i_max());
-  j["tracking"] = {{"kappa", num(tk.kappa)}, {"rmse_N", num(tk.rmse)}, {"window_start_s", c.settle_s},
-                   {"samples", tk.samples}, {"seed_003_kappa", num(seed_kappa)},
-                   {"kappa_feasible", num(ft.kappa_feasible)}, {"feasible_fraction", num(ft.feasible_fraction)},
-                   {"dissipative_fraction", num(ft.dissipative_fraction)},
-                   {"r2", num(ft.r2)}, {"feasible_current_A", {0.0, ft.i_high}},
-                   {"desired_force_rms_N", num(Rms(ch("f_desired"), i0))},
-                   {"measured_force_rms_N", num(Rms(ch("f_measured"), i0))}};
-  j["carbody"] = {{"velocity_rms_m_s", num(Rms(ch("v_c"), i0))},
-                  {"velocity_estimate_rms_m_s", num(Rms(ch("v_c_hat"), i0))},
-                  {"velocity_estimate_r2", num(vk.kappa)},
-                  {"acceleration_rms_m_s2", num(Rms(ch("a_c"), i0))}};
-  j["peaks"] = {{"desired_force_N", PeakAbs(ch("f_desired"))}, {"measured_force_N", PeakAbs(ch("f_measured"))},
-                {"current_command_A", PeakAbs(ch("i_cmd"))}, {"current_A", PeakAbs(ch("i_coil"))},
-                {"stroke_mm", PeakAbs(ch("d")) * 1e3}, {"carbody_disp_mm", PeakAbs(ch("y_c")) * 1e3}};
+  RailResultJson(c, rec, i0, i_high, j);
   j["timing"] = {{"wall_s", wall}, {"steps_per_s", wall > 0 ? static_cast<double>(rec.size()) / wall : 0.0}};
   if (remote) j["lab"] = LabJson(remote->client().stats(), o.lab);
   res.exit_code = stop.reason == "completed" ? 0 : 3;

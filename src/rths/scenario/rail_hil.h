@@ -13,6 +13,13 @@
 // damper side, before the ×6) from `settle_s` on; `carbody`: RMS of the true and estimated
 // velocity and of the acceleration.
 //
+// Compositions (docs/scenarios.md, "rail_hil"): `control` chooses the semi-active chain — seed
+// 003's skyhook chain (default) or a ControllerChain around the rail clipped-optimal LQG of
+// control/rail_clipped_optimal.h (its design numbers from a data file) or a passive current;
+// `vehicle.stroke_scale` is the interface's displacement scale; `servo.model = "lehigh"` is the
+// Lehigh transfer system of seed 002 (actuators::LehighActuatorParams) with its inverse
+// compensation (`servo.compensation`); any [damper] model of BuildDamper is the specimen.
+//
 // RunRailHilTable: `rths table` for this kind (its entry in scenario/kinds.cc): one row per
 // variant with κ and RMSE, laid out as seed 003 Table 5 when `temperature_C` and `inverse` are
 // varied (rows temperature, columns inverse model).
@@ -23,6 +30,7 @@
 
 #include "rths/excitation/track_irregularity.h"
 #include "rths/control/fuzzy_pi_current.h"
+#include "rths/control/rail_clipped_optimal.h"
 #include "rths/control/skyhook.h"
 #include "rths/dampers/coil.h"
 #include "rths/hybrid/hybrid_test.h"
@@ -53,22 +61,37 @@ struct RailHilSetup {
   excitation::TrackIrregularitySpec fra;
   structures::RailVehicleParams vehicle;
   control::SkyhookParams skyhook;
-  std::string servo_model = "first_order_delay";  // | "none"
+  // The semi-active chain: "skyhook" (seed 003) | "clipped_optimal" (control/rail_clipped_optimal.h)
+  // | "passive_off" | "passive_on" (a constant current, ControllerChain).
+  std::string control = "skyhook";
+  std::string clipped_design_file;  // [clipped_optimal] design: resolved path of the LQG data file
+  control::RailLqgSpec lqg;         // its [lqg] weights and noise; vehicle, force scale, dt: this test's
+  double max_current_A = 2.5;       // clipped-optimal i_max and the passive_on current
+  std::string servo_model = "first_order_delay";  // | "lehigh" | "none"
   double servo_tau_s = 5e-3, servo_delay_s = 2e-3;
+  std::string compensation = "none";  // | "lehigh_inverse" (with an actuator)
+  double alpha_delay_s = 29.0 / 1024.0;  // Lehigh inverse compensation's delay constant (seed 002 Eq. 17)
   double load_cell_noise_N = 1.0, accelerometer_noise_m_s2 = 0.005;
   std::uint64_t noise_seed = 1;
   control::FuzzyPiCurrentParams current_controller;
   dampers::CoilParams coil;
   hybrid::FailsafeConfig failsafe;
-  // vehicle.force_scale: the ×6, vehicle per damper force; the servo imposes the stroke 1:1.
+  // vehicle.force_scale: the ×6, vehicle per damper force; vehicle.stroke_scale: damper stroke per
+  // vehicle stroke (seed 003: 1, the servo imposes the stroke 1:1).
   hybrid::InterfaceScaling scaling{1.0, 6.0};
+  // True when the test uses a part seed 003 does not have (its summary then gets a
+  // `composition` block; the seed-003 summaries keep their keys).
+  bool composed() const {
+    return control != "skyhook" || servo_model == "lehigh" || compensation != "none" || scaling.displacement != 1.0;
+  }
 
   // A fresh test (loads the model file, builds the specimen): the loop's parts, with observers
   // into them (valid while the parts live, also inside a HybridTest).
   struct Built {
     hybrid::TestParts parts;
     control::Skyhook* skyhook = nullptr;
-    const inverse::InverseModel* inverse = nullptr;
+    const inverse::InverseModel* inverse = nullptr;  // null unless control = "skyhook"
+    control::Controller* controller = nullptr;         // null when control = "skyhook"
   };
   Built MakeParts() const;
 };
