@@ -310,7 +310,10 @@ std::unique_ptr<hybrid::SkyhookChain> MakeSkyhookChain(const RailHilSetup& c, do
     throw ConfigError::At(c.scenario.path, c.inverse == "lookup" ? "lookup_model" : "tf_bpnn_model",
                           fmt::format("\"{}\"", c.inverse_file),
                           fmt::format("holds a {} model, not {}", ch.inverse->name(), c.inverse));
-  ch.current_loop = std::make_unique<control::CurrentLoop>(c.current_controller, c.coil, dt);
+  // The fuzzy PI current loop drives a specimen without a driver of its own (the BMM); the 200 kN
+  // tanh damper has its own (dampers/current_driver.h) and takes the current command as it is.
+  if (c.specimen_model != "mr_tanh")
+    ch.current_loop = std::make_unique<control::CurrentLoop>(c.current_controller, c.coil, dt);
   ch.scaling = c.scaling;
   b.skyhook = ch.skyhook.get();
   b.inverse = ch.inverse.get();
@@ -554,7 +557,9 @@ void RailResultJson(const RailHilSetup& c, const Recording& rec, std::size_t i0,
   const auto fd = c.control == "skyhook" ? ch("f_desired") : ch("f_des");
   const auto tk = hybrid::TrackingIndex(ch("f_measured"), fd, i0);
   const auto vk = hybrid::TrackingIndex(ch("v_c"), ch("v_c_hat"), i0);
-  const double seed_kappa = SeedKappa(c.inverse, c.temperature_C);
+  // Table 5 is the seed's test: its skyhook chain on the BMM specimen.
+  const double seed_kappa =
+      c.control == "skyhook" && c.specimen_model == "bmm" ? SeedKappa(c.inverse, c.temperature_C) : std::nan("");
   const FeasibleTracking ft = TrackFeasible(c, rec, fd, i0, i_high);
   j["tracking"] = {{"kappa", Num(tk.kappa)}, {"rmse_N", Num(tk.rmse)}, {"window_start_s", c.settle_s},
                    {"samples", tk.samples}, {"seed_003_kappa", Num(seed_kappa)},
