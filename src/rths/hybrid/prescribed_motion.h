@@ -81,7 +81,7 @@ class HeldCurrent final : public SemiActive {
   int ch_ = -1;
 };
 
-// The loop's channel names for these parts (signals.h5, docs/signals.md): t, xm and vm (the
+// The loop's channel names for these parts (signals.h5; docs/scenarios.md lists them): t, xm and vm (the
 // substructure's), fd, fm, i_coil (the loop's), i_cmd (the held command's); no target, command
 // or safe-ramp channel (the imposed motion is the target and the command).
 LoopChannels CharacterizationChannels();
