@@ -1,5 +1,5 @@
 rths_library(NAME scenario
-  SOURCES table_reader.cc scenario.cc damper_params.cc failsafe_keys.cc build.cc run.cc table.cc kinds.cc characterization.cc
+  SOURCES table_reader.cc scenario.cc damper_params.cc failsafe_keys.cc build.cc rig_config.cc run.cc table.cc kinds.cc characterization.cc
           blade_config.cc blade_structure_config.cc blade_aero_config.cc rotor_stability.cc rotor_steady_state.cc sweep.cc rotor_rtds.cc rail_hil.cc modes.cc
   DEPS rths::hybrid rths::excitation rths::matlab rths::analysis rths::runtime rths::lablink rths::transfer_identification
        tomlplusplus::tomlplusplus

@@ -23,6 +23,7 @@
 #include "rths/identification/first_order_model.h"
 #include "rths/runtime/signal_files.h"
 #include "rths/scenario/build.h"
+#include "rths/scenario/rig_config.h"
 #include "rths/scenario/rotor_stability.h"
 #include "rths/scenario/table_reader.h"
 
@@ -181,45 +182,19 @@ RotorRtdsSetup ReadRotorRtds(const Scenario& scen) {
   c.actuator_delay_s = act.Number("delay_ms", 0.0, 0.0, 1e4) * 1e-3;
   // model = "rig": the Instron rig (actuators/rig_actuator.h), keys in the units of their names;
   // the rating (force_kN, velocity_mm_s) sets the piston area and valve flow.
-  auto& g = c.rig;
-  g = actuators::InstronRigParams();
-  g.SetRating(c.force_N, c.velocity_mps);
-  g.stroke_m = c.stroke_m;
-  g.p_gain_db = act.Number("p_db", g.p_gain_db, -100.0, 200.0);
-  g.i_gain_per_s = act.Number("i_per_s", g.i_gain_per_s, 0.0, 1e4);
-  g.d_time_s = act.Number("d_ms", g.d_time_s * 1e3, 0.0, 1e3) * 1e-3;
-  g.full_scale_m = act.Number("full_scale_mm", g.full_scale_m / kMm, 1e-3, 1e5) * kMm;
-  g.valves = static_cast<int>(act.Integer("valves", g.valves, 1, 16));
-  if (act.Has("valve_flow_lpm")) g.valve_flow_m3s = act.Number("valve_flow_lpm", 0.0, 1e-6, 1e6) / 6e4;
-  g.valve_time_constant_s = act.Number("valve_time_constant_ms", g.valve_time_constant_s * 1e3, 1e-3, 1e3) * 1e-3;
-  if (act.Has("supply_bar")) {
-    g.supply_pressure_pa = act.Number("supply_bar", 0.0, 1e-3, 1e4) * 1e5;
-    g.SetRating(c.force_N, c.velocity_mps);  // the rating keeps A P_s and Q_max / A
-  }
-  g.leakage_m3_per_s_pa = act.Number("leakage_m3_per_s_pa", g.leakage_m3_per_s_pa, 0.0, 1e-6);
-  if (act.Has("area_cm2")) g.area_m2 = act.Number("area_cm2", 0.0, 1e-3, 1e5) * 1e-4;
-  g.oil_volume_m3 = act.Number("oil_volume_l", g.oil_volume_m3 * 1e3, 1e-3, 1e4) * 1e-3;
-  g.bulk_modulus_pa = act.Number("bulk_modulus_MPa", g.bulk_modulus_pa * 1e-6, 1.0, 1e5) * 1e6;
-  g.piston_mass_kg = act.Number("piston_mass_kg", g.piston_mass_kg, 1e-3, 1e5);
-  g.yoke_mass_kg = act.Number("yoke_mass_kg", g.yoke_mass_kg, 0.0, 1e5);
-  g.viscous_friction = act.Number("viscous_friction_N_s_per_m", g.viscous_friction, 0.0, 1e9);
-  g.coulomb_friction_n = act.Number("coulomb_friction_N", g.coulomb_friction_n, 0.0, 1e7);
-  g.breakaway_friction_n = act.Number("breakaway_friction_N", g.breakaway_friction_n, 0.0, 1e7);
-  g.stribeck_velocity = act.Number("stribeck_velocity_mm_s", g.stribeck_velocity / kMm, 1e-6, 1e5) * kMm;
-  g.specimen_damping = act.Number("specimen_damping_N_s_per_m", g.specimen_damping, 0.0, 1e10);
-  g.max_substep = act.Number("max_substep_s", g.max_substep, 1e-7, 1e-2);
-  c.rig_cosimulate = act.Bool("cosimulate_specimen", true);
-  if (c.actuator_model == "rig") g.Validate(s.path, "actuator");
+  const RigConfig rig = ReadRigParams(act, c.stroke_m, c.force_N, c.velocity_mps);  // scenario/rig_config.h
+  c.rig = rig.params;
+  c.rig_cosimulate = rig.cosimulate;
+  if (c.actuator_model == "rig") c.rig.Validate(s.path, "actuator");
   act.CheckUnknown();
 
   auto id = r.Sub("identification");
-  c.identification_skip = id.Bool("skip", false);
-  c.sweep_f0_hz = id.Number("f0_hz", 0.0, 0.0, 1e3);
-  c.sweep_f1_hz = id.Number("f1_hz", 10.0, 1e-3, 1e3);
-  if (c.sweep_f1_hz <= c.sweep_f0_hz) id.Fail("f1_hz", fmt::format("must exceed f0_hz = {}", c.sweep_f0_hz));
-  if (c.sweep_f1_hz >= 0.5 * c.rate_hz) id.Fail("f1_hz", fmt::format("must be below the Nyquist frequency {} Hz", 0.5 * c.rate_hz));
-  c.sweep_duration_s = id.Number("duration_s", 60.0, 1.0, 3600.0);
-  c.sweep_amplitude_m = id.Number("amplitude_mm", 5.0, 1e-3, 1e3) * kMm;
+  const RigSweep sweep = ReadRigSweep(id, c.rate_hz);  // scenario/rig_config.h
+  c.identification_skip = sweep.skip;
+  c.sweep_f0_hz = sweep.f0_hz;
+  c.sweep_f1_hz = sweep.f1_hz;
+  c.sweep_duration_s = sweep.duration_s;
+  c.sweep_amplitude_m = sweep.amplitude_m;
   // The crossing dwell (MeasureCrossing): small-signal, since an instability grows from small
   // motion: ±0.1 mm, 20× the LVDT noise (0.005 mm), so that the DFT's phase noise over the
   // measured cycles, σ √(2/N) / A, is 0.003 rad (0.014 ms at 31 Hz, N = 646 samples); 10 cycles
@@ -245,10 +220,7 @@ RotorRtdsSetup ReadRotorRtds(const Scenario& scen) {
       c.actuator_model != "none")
     comp.Fail("pole_1_s", "identification.skip = true needs both gain_1_s and pole_1_s");
 
-  auto gm = r.Sub("gamma");
-  c.gamma.start_s = gm.Number("start_s", 3.0, 0.0, 1e6);
-  c.gamma.ramp_s = gm.Number("ramp_s", 5.0, 0.0, 1e6);
-  gm.CheckUnknown();
+  c.gamma = ReadGammaRamp(r.Sub("gamma"), hybrid::GammaRamp{3.0, 5.0});  // scenario/rig_config.h
 
   auto lc = r.Sub("load_cell");
   auto& L = c.load_cell;
@@ -398,17 +370,15 @@ LabRig RotorRtdsLabRig(const Scenario& s) { return PartsLabRig(ReadRotorRtds(s).
 
 IdentificationResult IdentifyRig(const RotorRtdsSetup& c) {
   IdentificationResult res;
-  identification::SineSweepSpec spec;
-  spec.f0_hz = res.f0_hz = c.sweep_f0_hz;
-  spec.f1_hz = res.f1_hz = c.sweep_f1_hz;
-  spec.duration_s = res.duration_s = c.sweep_duration_s;
-  spec.amplitude_m = res.amplitude_m = c.sweep_amplitude_m;
-  spec.taper_s = std::min(1.0, 0.1 * spec.duration_s);
-  const TimeBase tb(c.rate_hz);
-  spec.Validate(c.scenario.path, "identification", tb.dt());
+  RigSweep sweep;
+  sweep.f0_hz = res.f0_hz = c.sweep_f0_hz;
+  sweep.f1_hz = res.f1_hz = c.sweep_f1_hz;
+  sweep.duration_s = res.duration_s = c.sweep_duration_s;
+  sweep.amplitude_m = res.amplitude_m = c.sweep_amplitude_m;
   // The emulated rig loaded by the specimen, LVDT noise: a fresh set of parts.
   hybrid::TestParts p = c.MakeParts(0.0, 1.0, 0.0, 1.0).parts;
-  const auto fit = identification::IdentifyTransferSystem(*p.actuator, p.damper.get(), p.lvdt.get(), spec, tb.dt());
+  const auto fit = IdentifyOnRig(sweep, *p.actuator, p.damper.get(), p.lvdt.get(), c.rate_hz, c.scenario.path,
+                                 "identification");
   res.model = {fit.model.gain, fit.model.pole};
   res.r_squared = fit.r_squared;
   res.rms_error_m = fit.rms_error_m;
