@@ -7,9 +7,11 @@
 
 #include "rths/actuators/first_order_delay_actuator.h"
 #include "rths/actuators/limits.h"
+#include "rths/actuators/rig_actuator.h"
 #include "rths/actuators/sensors.h"
 #include "rths/actuators/servo_hydraulic_actuator.h"
 #include "rths/compensation/adaptive_time_series.h"
+#include "rths/compensation/first_order_inverse.h"
 #include "rths/compensation/lehigh_inverse_compensation.h"
 #include "rths/compensation/model_based_ff_fb.h"
 #include "rths/compensation/no_compensation.h"
@@ -32,6 +34,7 @@
 #include "rths/matlab/records.h"
 #include "rths/integrators/structural_integrator.h"
 #include "rths/scenario/damper_params.h"
+#include "rths/scenario/rig_config.h"
 #include "rths/scenario/table_reader.h"
 
 namespace rths::scenario {
@@ -283,12 +286,13 @@ const std::vector<std::string>& ControlNames() {
 namespace {
 
 const std::vector<std::string>& ActuatorNames() {
-  static const std::vector<std::string> v = {"servo_hydraulic", "first_order_delay", "delay_constant"};
+  static const std::vector<std::string> v = {"servo_hydraulic", "first_order_delay", "delay_constant", "rig"};
   return v;
 }
 
 const std::vector<std::string>& CompensationNames() {
-  static const std::vector<std::string> v = {"none", "lehigh_inverse", "polynomial", "ats", "model_based_ff_fb"};
+  static const std::vector<std::string> v = {"none", "lehigh_inverse", "polynomial", "ats", "model_based_ff_fb",
+                                             "first_order_inverse"};
   return v;
 }
 
@@ -358,6 +362,23 @@ void ReadSensors(TableReader sen, double stroke, double load_cell, hybrid::TestP
   p.load_cell = std::make_unique<hybrid::ForceSensorOf<actuators::LoadCell>>(actuators::LoadCell(lc));
 }
 
+// [lab.NAME.rig] and [lab.NAME.identification], gain_1_s, pole_1_s: checked for type and range
+// (a lab table whose actuator is not the rig, or that is not in use).
+void CheckRigKeys(TableReader& t) {
+  if (t.Has("rig")) {
+    auto rig = t.Sub("rig");
+    ReadRigParams(rig, 0.07, 50e3, 0.5);
+    rig.CheckUnknown();
+  }
+  if (t.Has("identification")) {
+    auto id = t.Sub("identification");
+    ReadRigSweep(id, 1e9);
+    id.CheckUnknown();
+  }
+  t.OptionalNumber("gain_1_s", 1e-6, 1e7);
+  t.OptionalNumber("pole_1_s", 1e-6, 1e7);
+}
+
 // Checks every documented key of a lab table whose transfer system is not built (the setup's
 // own table with no damper, the other labs' tables): a lab table may keep the settings of parts
 // it does not use at the moment, and they are still checked for type and range.
@@ -376,6 +397,7 @@ void CheckLabTable(TableReader& t) {
   t.OptionalNumber("design_frequency_hz", 0.01, 100.0);
   ReadLabLimits(t, false);
   if (t.Has("servo_hydraulic")) ReadServoHydraulic(t.Sub("servo_hydraulic"), false);
+  CheckRigKeys(t);
   if (t.Has("sensors")) {
     auto sen = t.Sub("sensors");
     for (const char* k : {"lvdt_noise_mm", "lvdt_range_mm", "load_cell_noise_kN", "load_cell_range_kN"})
@@ -446,23 +468,73 @@ struct LabOutcome {
   double force_capacity = 445e3;  // direct coupling: the 445 kN (100 kip) load cell of seed 002's Illinois rig
 };
 
+// actuator = "rig": seed 000's Instron rig (actuators/rig_actuator.h) with the keys of
+// [lab.NAME.rig] (scenario/rig_config.h), rated at the lab table's force_kN and velocity_mm_s with
+// its end stops at ±stroke_mm; it co-simulates the specimen unless rig.cosimulate_specimen = false.
+void BuildRig(TableReader& lab, const LabLimits& ll, hybrid::TestParts& p, double dt) {
+  auto rig = lab.Sub("rig");
+  const RigConfig rc = ReadRigParams(rig, ll.stroke, ll.force, ll.velocity);
+  rig.CheckUnknown();
+  rc.params.Validate(lab.file(), lab.Path("rig"));
+  p.actuator = actuators::MakeRigActuator(rc.params, dt);
+  p.specimen_in_actuator = rc.cosimulate;
+}
+
+// compensation = "first_order_inverse": seed 000 Step 3's feed-forward inverse (s + p)/g of the
+// first-order model G_n(s) = g/(s + p) (Eq. 17), given (gain_1_s and pole_1_s) or identified by
+// the Step 2 sine sweep ([lab.NAME.identification]) on the lab's actuator loaded by the specimen,
+// read by the lab's LVDT (scenario/rig_config.h, the rotor test's machinery). Before the test:
+// the parts are reset when the test starts.
+std::unique_ptr<compensation::Compensator> BuildFirstOrderInverse(TableReader& lab, hybrid::TestParts& p,
+                                                                  TestInfo& info) {
+  const auto gain = lab.OptionalNumber("gain_1_s", 1e-6, 1e7);
+  const auto pole = lab.OptionalNumber("pole_1_s", 1e-6, 1e7);
+  auto idt = lab.Sub("identification");
+  const RigSweep sweep = ReadRigSweep(idt, info.rate_hz);
+  idt.CheckUnknown();
+  if (gain.has_value() != pole.has_value())
+    lab.Fail(gain ? "gain_1_s" : "pole_1_s", "give both gain_1_s and pole_1_s, or neither (the identification gives them)");
+  identification::FirstOrderModel m;
+  if (gain) {
+    m = {*gain, *pole};
+  } else {
+    if (sweep.skip) lab.Fail("identification", "skip = true needs gain_1_s and pole_1_s in the lab table");
+    const auto fit = IdentifyOnRig(sweep, *p.actuator, p.damper.get(), p.lvdt.get(), info.rate_hz, lab.file(),
+                                   lab.Path("identification"));
+    m = fit.model;
+    info.identification_r_squared = fit.r_squared;
+    info.identified = true;
+  }
+  info.compensator_gain_1_s = m.gain;
+  info.compensator_pole_1_s = m.pole;
+  return std::make_unique<compensation::FirstOrderInverse>(m);
+}
+
 // The transfer system of the lab table `lab` (actuator, compensator, sensors) into p.
 LabOutcome BuildTransferSystem(TableReader& lab, TestInfo& info, hybrid::TestParts& p, double dt) {
   LabOutcome out;
   const std::string act = lab.String("actuator", "", ActuatorNames());
-  if (act.empty()) lab.Fail("actuator", "is required: the lab's transfer-system model", "servo_hydraulic, first_order_delay, delay_constant");
+  if (act.empty()) lab.Fail("actuator", "is required: the lab's transfer-system model", "servo_hydraulic, first_order_delay, delay_constant, rig");
   const std::string comp = lab.String("compensation", "", CompensationNames());
-  if (comp.empty()) lab.Fail("compensation", "is required: the lab's delay compensation", "none, lehigh_inverse, polynomial, ats, model_based_ff_fb");
+  if (comp.empty()) lab.Fail("compensation", "is required: the lab's delay compensation", "none, lehigh_inverse, polynomial, ats, model_based_ff_fb, first_order_inverse");
   const LabLimits ll = ReadLabLimits(lab, true);
   actuators::ServoHydraulicParams shp;
-  p.actuator = BuildActuator(lab, act, dt, info.rate_hz, &shp);
+  if (act == "rig") {
+    BuildRig(lab, ll, p, dt);
+  } else {
+    p.actuator = BuildActuator(lab, act, dt, info.rate_hz, &shp);
+  }
   info.actuator = act;
   out.lim.stroke = std::min(out.lim.stroke, ll.stroke);
   out.lim.velocity = std::min(out.lim.velocity, ll.velocity);
   out.force_capacity = std::min(ll.load_cell, ll.force);
-  p.compensator = BuildCompensator(lab, comp, act, shp, *p.damper, dt, info.rate_hz);
-  info.compensation = comp;
   ReadSensors(lab.Sub("sensors"), out.lim.stroke, ll.load_cell, p);
+  if (comp == "first_order_inverse") {
+    p.compensator = BuildFirstOrderInverse(lab, p, info);
+  } else {
+    p.compensator = BuildCompensator(lab, comp, act, shp, *p.damper, dt, info.rate_hz);
+  }
+  info.compensation = comp;
   return out;
 }
 
@@ -609,6 +681,30 @@ void ReadTimeAndExcitation(const Scenario& s, TableReader& r, TestInfo& info, hy
   for (Tick k = 0; k <= p.steps; ++k) ground_accel[static_cast<std::size_t>(k)] = table.At(k);
 }
 
+// Top-level [gamma] and [numerical_damper]: seed 000's γ-compensator (Step 4) as the force blend
+// (hybrid/gamma_blend.h), F_fb = (1 − γ) F_num + γ F_m with the parallel numerical damper driven
+// by the target interface motion (specimen side). Neither table: no blend (F_fb = F_m). Both
+// are needed together; with no specimen (control = "uncontrolled") they are checked, not built.
+void ReadBlend(const Scenario& s, TableReader& r, hybrid::TestParts& p, BuiltTest& b, double dt) {
+  const bool has_gamma = r.Has("gamma"), has_num = r.Has("numerical_damper");
+  if (!has_gamma && !has_num) return;
+  if (has_gamma != has_num)
+    r.Fail(has_gamma ? "numerical_damper" : "gamma",
+           has_gamma ? "is required with [gamma]: the γ blend's parallel numerical damper (every model of [damper])"
+                     : "is required with [numerical_damper]: the γ-ramp (start_s, ramp_s) of the blend");
+  const hybrid::GammaRamp ramp = ReadGammaRamp(r.Sub("gamma"), hybrid::GammaRamp{});
+  std::string model;
+  int substeps = 1;
+  auto numerical = BuildDamper(s, r.Sub("numerical_damper"), &model, &substeps);
+  if (!p.damper) return;
+  auto blend = std::make_unique<hybrid::GammaBlend>(std::move(numerical), substeps, ramp, dt);
+  b.blend = blend.get();
+  p.blend = std::move(blend);
+  b.info.numerical_damper = model;
+  b.info.gamma_start_s = ramp.start_s;
+  b.info.gamma_ramp_s = ramp.ramp_s;
+}
+
 }  // namespace
 
 BuiltTest BuildTest(const Scenario& s) {
@@ -648,6 +744,7 @@ BuiltTest BuildTest(const Scenario& s) {
     for (const char* k : kDamperKeys) dm.Accept(k);
     dm.CheckUnknown();
   }
+  ReadBlend(s, r, p, b, dt);
 
   // Transfer system (the [lab.NAME] of the setup) and failsafe.
   const LabOutcome lab = ReadLab(r, info, p, dt);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "rths/hybrid/building_substructure.h"
+#include "rths/hybrid/gamma_blend.h"
 #include "rths/hybrid/hybrid_test.h"
 #include "rths/hybrid/semi_active_chain.h"
 #include "rths/scenario/scenario.h"
@@ -32,6 +33,14 @@ struct TestInfo {
   double excitation_pga_g = 0;
   double excitation_dt_s = 0;     // the record's own sample interval
   std::string resample;
+  // compensation = "first_order_inverse": the model (s + p)/g inverts, identified (seed 000
+  // Step 2, with its R²) or given.
+  bool identified = false;
+  double identification_r_squared = 0, compensator_gain_1_s = 0, compensator_pole_1_s = 0;
+  // The γ blend (top-level [gamma] and [numerical_damper]): "" when the force fed back is the
+  // measured one.
+  std::string numerical_damper;
+  double gamma_start_s = 0, gamma_ramp_s = 0;
 };
 
 struct BuiltTest {
@@ -41,6 +50,7 @@ struct BuiltTest {
   // building substructure, and the controller of its semi-active chain (null: uncontrolled).
   hybrid::BuildingSubstructure* building = nullptr;
   control::Controller* controller = nullptr;
+  hybrid::GammaBlend* blend = nullptr;  // the γ blend (null: none)
 };
 
 // The control names of seed 002 Table 1, in table order.
