@@ -6,3 +6,4 @@ rths_library(NAME scenario
        nlohmann_json::nlohmann_json)
 target_compile_definitions(rths_scenario PRIVATE RTHS_VERSION="${PROJECT_VERSION}")
 rths_test(NAME scenario_test SOURCES test/table_reader_test.cc test/benchmark_validation_test.cc test/build_test.cc test/characterization_test.cc test/blade_config_test.cc test/blade_structure_config_test.cc test/blade_aero_config_test.cc test/rotor_stability_test.cc test/rotor_rtds_scenario_test.cc test/rail_hil_scenario_test.cc test/bmm_params_test.cc test/live_gains_scenario_test.cc test/rail_hil_live_test.cc test/failsafe_scenarios_test.cc test/rotor_critical_delay_test.cc test/rotor_crossing_check_test.cc test/kinds_test.cc DEPS rths::scenario rths_testing)
+rths_test(NAME building_relief_rig_test SOURCES test/building_relief_rig_test.cc DEPS rths::scenario rths_testing)

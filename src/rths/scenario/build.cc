@@ -498,7 +498,7 @@ std::unique_ptr<compensation::Compensator> BuildFirstOrderInverse(TableReader& l
   if (gain) {
     m = {*gain, *pole};
   } else {
-    if (sweep.skip) lab.Fail("identification", "skip = true needs gain_1_s and pole_1_s in the lab table");
+    if (sweep.skip) idt.Fail("skip", "true needs gain_1_s and pole_1_s in the lab table");
     const auto fit = IdentifyOnRig(sweep, *p.actuator, p.damper.get(), p.lvdt.get(), info.rate_hz, lab.file(),
                                    lab.Path("identification"));
     m = fit.model;

@@ -14,6 +14,7 @@ using units::kMm;
 
 RigConfig ReadRigParams(TableReader& act, double stroke_m, double force_N, double velocity_mps) {
   RigConfig out;
+  for (const char* k : {"valve_flow_lpm", "supply_bar", "area_cm2"}) act.Accept(k);  // read when present
   auto& g = out.params;
   g = actuators::InstronRigParams();
   g.SetRating(force_N, velocity_mps);
