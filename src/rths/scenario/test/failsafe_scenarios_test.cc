@@ -95,14 +95,27 @@ const std::map<std::string, Variants>& SetupsOfKind() {
                                  "duration_s=12"});
     m["characterization"] = {{}};
     m["rotor_steady_state"] = {{}};
-    // The building benchmark: every Table 1 control case in every setup, whole record.
-    for (const char* setup : {"sim", "illinois", "lehigh"})
-      for (const char* control : {"uncontrolled", "passive_off", "passive_on", "clipped_optimal_bang_bang",
-                                  "clipped_optimal_force_tracking", "odbd_bang_bang", "odbd_force_tracking"})
-        m["hybrid"].push_back({std::string("setup=\"") + setup + "\"", std::string("control=\"") + control + "\""});
+    // The building: every Table 1 control case in every setup of its file, whole record
+    // (HybridVariants below; the benchmark's are sim, illinois and lehigh).
+    m["hybrid"] = {};
     return m;
   }();
   return setups;
+}
+
+// A building scenario's setups are its own: "sim" and each [lab.NAME] table of the file, each with
+// every Table 1 control case.
+Variants HybridVariants(const Scenario& s) {
+  std::vector<std::string> setups = {"sim"};
+  if (const auto* labs = s.root["lab"].as_table())
+    for (const auto& [name, table] : *labs)
+      if (name.str() != "sim") setups.emplace_back(name.str());
+  Variants v;
+  for (const auto& setup : setups)
+    for (const char* control : {"uncontrolled", "passive_off", "passive_on", "clipped_optimal_bang_bang",
+                                "clipped_optimal_force_tracking", "odbd_bang_bang", "odbd_force_tracking"})
+      v.push_back({"setup=\"" + setup + "\"", std::string("control=\"") + control + "\""});
+  return v;
 }
 
 // A kind added to the registry is added here too, with its setups.
@@ -120,7 +133,7 @@ TEST(FailsafeScenarios, NoShippedScenarioTripsInAnySetup) {
     if (file.extension() != ".toml") continue;
     if (std::regex_search(Text(file), std::regex(R"(^scenario\s*=)", std::regex::multiline))) continue;
     const auto s = LoadScenario(file.string(), {});
-    const Variants& variants = SetupsOfKind().at(KindOf(s).name);
+    const Variants variants = KindOf(s).name == "hybrid" ? HybridVariants(s) : SetupsOfKind().at(KindOf(s).name);
     for (const auto& v : variants) {
       std::string what = file.filename().string();
       for (const auto& set : v) what += " " + set;
