@@ -244,7 +244,11 @@ TEST(Modes, AKilledRigEndsTheTestOnTheLinkPolicyWithoutHanging) {
   Background test("run " + kScenario + kSets + " --set duration_s=20 --quiet --mode lab --lab 127.0.0.1:" +
                       std::to_string(port) + kNoAbort + " --out " + d.string(),
                   d, "test");
-  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  // Kill the rig half a second into the paced run: the journal appears when the run starts (on a
+  // loaded machine that can be well after the processes start).
+  for (int i = 0; i < 400 && !fs::exists(d / "signals.journal"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
   rig.Kill();
   auto t0 = std::chrono::steady_clock::now();
   const int st = test.Wait();

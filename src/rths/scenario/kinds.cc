@@ -22,10 +22,17 @@ std::string FormatRailHilSummary(const nlohmann::json& j) {
   auto d = [](const nlohmann::json& v) { return v.is_number() ? v.get<double>() : std::nan(""); };
   const auto& t = j["tracking"];
   const auto& c = j["carbody"];
-  std::string out = fmt::format("{}: rail-vehicle HIL, specimen {} at {:.1f} °C, inverse {}, {} Hz, {:.2f} s\n",
-                                j["scenario"].get<std::string>(), j["test"]["specimen"].get<std::string>(),
-                                j["temperature_C"].get<double>(), j["inverse"].get<std::string>(),
-                                j["rate_hz"].get<double>(), j["duration_s"].get<double>());
+  // Seed 003's test names its BMM's temperature and the inverse model; a composition (another
+  // specimen, controller or transfer system) names its parts instead.
+  std::string parts;
+  if (const auto& k = j.value("composition", nlohmann::json::object()); k.contains("control"))
+    parts = fmt::format("{} control, servo {}, stroke scale {:.4g}, force scale {:.4g}", k["control"].get<std::string>(),
+                        k.value("servo", std::string("none")), k.value("stroke_scale", 1.0), k.value("force_scale", 0.0));
+  else
+    parts = fmt::format("at {:.1f} °C, inverse {}", j["temperature_C"].get<double>(), j["inverse"].get<std::string>());
+  std::string out = fmt::format("{}: rail-vehicle HIL, specimen {} {}, {} Hz, {:.2f} s\n", j["scenario"].get<std::string>(),
+                                j["test"]["specimen"].get<std::string>(), parts, j["rate_hz"].get<double>(),
+                                j["duration_s"].get<double>());
   out += fmt::format("stop: {} at {:.3f} s\n", j["stop"]["reason"].get<std::string>(), j["stop"]["time_s"].get<double>());
   out += fmt::format("tracking from {:.1f} s: kappa {:.3f} (seed 003 Table 5: {}), RMSE {:.1f} N (damper side)\n",
                      t["window_start_s"].get<double>(), d(t["kappa"]),

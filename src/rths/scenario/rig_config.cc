@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "rths/core/time.h"
 #include "rths/core/units.h"
@@ -83,6 +84,12 @@ hybrid::GammaRamp ReadGammaRamp(TableReader gm, const hybrid::GammaRamp& default
   g.ramp_s = gm.Number("ramp_s", defaults.ramp_s, 0.0, 1e6);
   gm.CheckUnknown();
   return g;
+}
+
+void DeclareLiveGamma(hybrid::GammaBlend& blend, runtime::ParameterRegistry& params) {
+  blend.SetOverride(params.Add("gamma", "1",
+                               "γ of the blend F_fb = (1 − γ) F_num + γ F_meas; null follows the scenario's γ-ramp",
+                               std::nan(""), 0.0, 1.0, /*allow_nan=*/true));
 }
 
 }  // namespace rths::scenario

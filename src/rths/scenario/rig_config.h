@@ -20,6 +20,7 @@
 #include "rths/dampers/damper.h"
 #include "rths/hybrid/gamma_blend.h"
 #include "rths/identification/first_order_model.h"
+#include "rths/runtime/parameters.h"
 #include "rths/scenario/table_reader.h"
 
 namespace rths::scenario {
@@ -54,5 +55,9 @@ identification::FirstOrderFit IdentifyOnRig(const RigSweep& sweep, actuators::Ac
 
 // [gamma] start_s, ramp_s (defaults from `defaults`); checks for unknown keys.
 hybrid::GammaRamp ReadGammaRamp(TableReader t, const hybrid::GammaRamp& defaults);
+
+// The live view's `gamma` (runtime/parameters.h): NaN (the initial value) follows the ramp, a
+// value in [0, 1] replaces it (hybrid::GammaBlend::SetOverride).
+void DeclareLiveGamma(hybrid::GammaBlend& blend, runtime::ParameterRegistry& params);
 
 }  // namespace rths::scenario

@@ -851,10 +851,7 @@ RunResult RunRotorRtds(const Scenario& s, const RunOptions& o) {
   RemoteLab* remote = ConnectLab(test, o, c.rate_hz);
   // The live view's controls: the operator stop and `gamma` (null/NaN: follow the γ-ramp).
   runtime::ParameterRegistry params;
-  if (o.live)
-    blend.SetOverride(params.Add("gamma", "1",
-                                 "γ of the blend F_fb = (1 − γ) F_num + γ F_meas; null follows the scenario's γ-ramp",
-                                 std::nan(""), 0.0, 1.0, /*allow_nan=*/true));
+  if (o.live) DeclareLiveGamma(blend, params);
   // Virtual or realtime (the identification sweep and the prediction above run virtually).
   StepLoop loop(o, s, c.rate_hz, test.recording(), o.live ? LiveHooksFor(test, &params) : LiveHooks{});
   loop.Run([&] { return test.Step(); }, [&](const char* why) { test.RequestStop(why); },

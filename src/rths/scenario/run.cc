@@ -18,6 +18,7 @@
 #include "rths/runtime/signal_files.h"
 #include "rths/scenario/kinds.h"
 #include "rths/scenario/modes.h"
+#include "rths/scenario/rig_config.h"
 #include "rths/scenario/table_reader.h"
 
 namespace rths::scenario {
@@ -108,6 +109,18 @@ void TestAndExcitationJson(const TestInfo& info, const hybrid::HybridTest& test,
                {"damper_substeps", test.parts().damper_substeps},
                {"interface_scaling",
                 {{"displacement", test.parts().scaling.displacement}, {"force", test.parts().scaling.force}}}};
+  // The seed-000 parts a building test may take: the first-order inverse's model and the γ blend.
+  if (info.compensation == "first_order_inverse")
+    j["test"]["compensator_model"] = {
+        {"gain_1_s", info.compensator_gain_1_s},
+        {"pole_1_s", info.compensator_pole_1_s},
+        {"identified", info.identified},
+        {"r_squared", info.identified ? nlohmann::json(info.identification_r_squared) : nlohmann::json(nullptr)}};
+  if (!info.numerical_damper.empty())
+    j["gamma"] = {{"numerical_damper", info.numerical_damper},
+                  {"start_s", info.gamma_start_s},
+                  {"ramp_s", info.gamma_ramp_s},
+                  {"full_s", info.gamma_start_s + info.gamma_ramp_s}};
   j["excitation"] = {{"source", info.excitation_source},
                      {"file", info.excitation_file},
                      {"description", info.excitation_description},
@@ -155,6 +168,7 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
   const TestInfo info = built.info;
   const hybrid::BuildingSubstructure* building = built.building;
   control::Controller* controller = built.controller;
+  hybrid::GammaBlend* blend = built.blend;
   const int floors = building->structure().n();
   const bool has_damper = built.parts.damper != nullptr;
   const bool has_ts = built.parts.actuator != nullptr;
@@ -164,6 +178,7 @@ RunResult RunScenario(const Scenario& s, BuiltTest built, const RunOptions& o) {
   RemoteLab* remote = ConnectLab(test, o, info.rate_hz);
   runtime::ParameterRegistry params;
   if (o.live) DeclareLiveParameters(test, controller, params);
+  if (o.live && blend) DeclareLiveGamma(*blend, params);
 
   auto t0 = std::chrono::steady_clock::now();
   StepLoop loop(o, s, info.rate_hz, test.recording(), o.live ? LiveHooksFor(test, &params) : LiveHooks{});
