@@ -20,8 +20,12 @@ all: build
 deps:
 	@scripts/install-deps
 
+# Ninja when it is installed: it starts compiling a library before the libraries it links are
+# built, so both cores stay busy; a build tree already configured keeps its generator.
+GENERATOR ?= $(if $(wildcard $(BUILD)/CMakeCache.txt),,$(if $(shell which ninja 2>/dev/null),-G Ninja))
+
 configure: deps
-	@cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release > $(BUILD).configure.log 2>&1 || (cat $(BUILD).configure.log; exit 1)
+	@cmake -S . -B $(BUILD) $(GENERATOR) -DCMAKE_BUILD_TYPE=Release > $(BUILD).configure.log 2>&1 || (cat $(BUILD).configure.log; exit 1)
 
 build: configure
 	@cmake --build $(BUILD) -j $(JOBS)

@@ -2,6 +2,11 @@
 rths_library(NAME inverse
   SOURCES lookup_table.cc mlp.cc tf_bpnn.cc model_file.cc
   DEPS rths::core rths::dampers rths::compensation Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json)
+# GCC 12 reports a use-after-free inside Eigen's aligned_free (a false positive of the inlined
+# resize-then-free in MeanSquaredError); silenced for this file only so real ones stay visible.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_GREATER_EQUAL 12)
+  set_source_files_properties(mlp.cc PROPERTIES COMPILE_OPTIONS -Wno-use-after-free)
+endif()
 
 # Building the models from a specimen file (training.h), shared by train_tf_bpnn and the Python
 # module. It links scenario for the [damper] table, so it is not part of rths_inverse (scenario
