@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "rths/actuators/first_order_delay_actuator.h"
 #include "rths/actuators/limits.h"
@@ -57,12 +58,8 @@ std::string ResolveRelative(const Scenario& s, const std::string& name) {
 
 // --- excitation --------------------------------------------------------------------------------
 
-excitation::GroundMotion ReadExcitation(const Scenario& s, TableReader ex, TestInfo& info) {
-  info.excitation_source = ex.String("source", "record", {"record", "synthetic"});
-  info.resample = ex.String("resample", "cubic", {"cubic", "cubic_natural", "linear"});
-  const double scale = ex.Number("scale", 1.0, -1e3, 1e3);
-  if (scale == 0.0) ex.Fail("scale", "must not be 0");
-  auto syn = ex.Sub("synthetic");
+// [excitation.synthetic]: the Kanai–Tajimi (Clough–Penzien) synthetic ground motion's keys.
+excitation::SyntheticSpec ReadSyntheticSpec(TableReader syn) {
   excitation::SyntheticSpec spec;
   spec.seed = static_cast<std::uint64_t>(syn.Integer("seed", 1940, 0, std::numeric_limits<std::int64_t>::max()));
   spec.duration = syn.Number("duration_s", 40.0, 1.0, 3600.0);
@@ -81,23 +78,87 @@ excitation::GroundMotion ReadExcitation(const Scenario& s, TableReader ex, TestI
   spec.envelope.plateau_end = syn.Number("plateau_end_s", spec.envelope.plateau_end, 0.0, 3600.0);
   spec.envelope.decay_rate = syn.Number("decay_rate", spec.envelope.decay_rate, 0.0, 100.0);
   syn.CheckUnknown();
+  return spec;
+}
 
-  const auto record = ex.OptionalString("record");
-  const auto format = ex.String("format", "auto", {"auto", "two_column", "one_column", "at2", "mat"});
-  const auto units_name = ex.String("units", "g", {"g", "m/s2"});
-  auto dt = ex.OptionalNumber("dt", 1e-6, 10.0);
+// The record keys of [excitation] (record, format, units, dt or dt_s, and for format = "mat" the
+// variables).
+struct RecordKeys {
+  std::optional<std::string> record, variable, time_variable;
+  std::string format, units;
+  std::optional<double> dt;
+};
+RecordKeys ReadRecordKeys(TableReader& ex) {
+  RecordKeys k;
+  k.record = ex.OptionalString("record");
+  k.format = ex.String("format", "auto", {"auto", "two_column", "one_column", "at2", "mat"});
+  k.units = ex.String("units", "g", {"g", "m/s2"});
+  k.dt = ex.OptionalNumber("dt", 1e-6, 10.0);
   // dt_s: the same as dt (the unit in the name, as elsewhere); not both.
   if (auto dt_s = ex.OptionalNumber("dt_s", 1e-6, 10.0)) {
-    if (dt) ex.Fail("dt_s", "give dt or dt_s, not both");
-    dt = dt_s;
+    if (k.dt) ex.Fail("dt_s", "give dt or dt_s, not both");
+    k.dt = dt_s;
   }
   // format = "mat": the variables of a MATLAB .mat file (matlab/records.h).
-  const auto variable = ex.OptionalString("variable");
-  const auto time_variable = ex.OptionalString("time_variable");
-  if (format != "mat") {
-    if (variable) ex.Fail("variable", "is for format = \"mat\" only");
-    if (time_variable) ex.Fail("time_variable", "is for format = \"mat\" only");
+  k.variable = ex.OptionalString("variable");
+  k.time_variable = ex.OptionalString("time_variable");
+  if (k.format != "mat") {
+    if (k.variable) ex.Fail("variable", "is for format = \"mat\" only");
+    if (k.time_variable) ex.Fail("time_variable", "is for format = \"mat\" only");
   }
+  return k;
+}
+
+// The recorded ground motion: the file found (scenario directory, data/ground_motions,
+// RTHS_DATA_PATH, current directory), read in its format and units, scaled.
+excitation::GroundMotion LoadRecord(const Scenario& s, const RecordKeys& k, double scale, TestInfo& info) {
+  if (!k.record) {
+    throw ConfigError::At(
+        s.path, "excitation.record", "",
+        "is required when excitation.source = \"record\" (a file found in the scenario's "
+        "directory, the repository's data/ground_motions, RTHS_DATA_PATH or the "
+        "current directory)");
+  }
+  excitation::RecordSpec rs;
+  try {
+    rs.path = excitation::FindDataFile(*k.record, s.dir).string();
+  } catch (const ConfigError& e) {
+    std::string m = e.what();
+    auto pos = m.find("data file not found");
+    throw ConfigError::At(s.path, "excitation.record", fmt::format("\"{}\"", *k.record),
+                          pos == std::string::npos ? m : m.substr(pos));
+  }
+  rs.units = excitation::ParseAccelUnits(k.units, s.path + ": excitation.units");
+  rs.dt = k.dt.value_or(0.0);
+  rs.scale = scale;
+  rs.scenario_dir = s.dir;
+  excitation::GroundMotion gm;
+  if (k.format == "mat") {
+    matlab::MatGroundMotionSpec ms;
+    ms.path = rs.path;
+    ms.variable = k.variable.value_or("ag");
+    ms.time_variable = k.time_variable.value_or("");
+    ms.dt = rs.dt;
+    ms.units = rs.units;
+    ms.scale = scale;
+    gm = matlab::ReadGroundMotionMat(ms);
+  } else {
+    rs.format = excitation::ParseRecordFormat(k.format, s.path + ": excitation.format");
+    gm = excitation::ReadGroundMotion(rs);
+  }
+  info.excitation_file = rs.path;
+  info.excitation_description = fmt::format("{} ({} samples, dt {} s), resampled by {}", rs.path,
+                                            gm.accel.size(), gm.dt, info.resample);
+  return gm;
+}
+
+excitation::GroundMotion ReadExcitation(const Scenario& s, TableReader ex, TestInfo& info) {
+  info.excitation_source = ex.String("source", "record", {"record", "synthetic"});
+  info.resample = ex.String("resample", "cubic", {"cubic", "cubic_natural", "linear"});
+  const double scale = ex.Number("scale", 1.0, -1e3, 1e3);
+  if (scale == 0.0) ex.Fail("scale", "must not be 0");
+  const excitation::SyntheticSpec spec = ReadSyntheticSpec(ex.Sub("synthetic"));
+  const RecordKeys keys = ReadRecordKeys(ex);
   ex.CheckUnknown();
 
   excitation::GroundMotion gm;
@@ -110,42 +171,7 @@ excitation::GroundMotion ReadExcitation(const Scenario& s, TableReader ex, TestI
         "synthetic Kanai-Tajimi ground motion (seed {}, omega_g {} rad/s, zeta_g {}, {} s, PGA {:.3f} g)",
         spec.seed, spec.omega_g, spec.zeta_g, spec.duration, gm.pga / units::kStandardGravity);
   } else {
-    if (!record) {
-      throw ConfigError::At(
-          s.path, "excitation.record", "",
-          "is required when excitation.source = \"record\" (a file found in the scenario's "
-          "directory, the repository's data/ground_motions, RTHS_DATA_PATH or the "
-          "current directory)");
-    }
-    excitation::RecordSpec rs;
-    try {
-      rs.path = excitation::FindDataFile(*record, s.dir).string();
-    } catch (const ConfigError& e) {
-      std::string m = e.what();
-      auto pos = m.find("data file not found");
-      throw ConfigError::At(s.path, "excitation.record", fmt::format("\"{}\"", *record),
-                            pos == std::string::npos ? m : m.substr(pos));
-    }
-    rs.units = excitation::ParseAccelUnits(units_name, s.path + ": excitation.units");
-    rs.dt = dt.value_or(0.0);
-    rs.scale = scale;
-    rs.scenario_dir = s.dir;
-    if (format == "mat") {
-      matlab::MatGroundMotionSpec ms;
-      ms.path = rs.path;
-      ms.variable = variable.value_or("ag");
-      ms.time_variable = time_variable.value_or("");
-      ms.dt = rs.dt;
-      ms.units = rs.units;
-      ms.scale = scale;
-      gm = matlab::ReadGroundMotionMat(ms);
-    } else {
-      rs.format = excitation::ParseRecordFormat(format, s.path + ": excitation.format");
-      gm = excitation::ReadGroundMotion(rs);
-    }
-    info.excitation_file = rs.path;
-    info.excitation_description = fmt::format("{} ({} samples, dt {} s), resampled by {}", rs.path,
-                                              gm.accel.size(), gm.dt, info.resample);
+    gm = LoadRecord(s, keys, scale, info);
   }
   info.excitation_pga_g = gm.pga / units::kStandardGravity;
   info.excitation_dt_s = gm.dt;

@@ -430,4 +430,14 @@ std::string FormatCharacterizationSummary(const nlohmann::json& j) {
   return out;
 }
 
+std::vector<TableColumn> CharacterizationColumns() {
+  return {{"stop", "stop_reason", "/stop/reason", 1.0, -1},
+          {"F_peak [kN]", "peak_force_kN", "/peaks/damper_force_kN", 1.0, 3},
+          {"x_peak [mm]", "peak_stroke_mm", "/peaks/damper_stroke_mm", 1.0, 2},
+          {"v_peak [mm/s]", "peak_velocity_mm_s", "/peaks/damper_velocity_mm_s", 1.0, 1},
+          {"E/cycle [J]", "energy_per_cycle_J", "/energy_per_cycle_J", 1.0, 3},
+          {"c_eq [kN s/m]", "equivalent_damping_kN_s_per_m", "/equivalent_damping_N_s_per_m", 1e-3, 2},
+          {"F_steady [N]", "steady_force_N", "/damper/steady_force_N", 1.0, 1}};
+}
+
 }  // namespace rths::scenario

@@ -38,6 +38,7 @@
 // set and yield stress.
 #pragma once
 
+#include "rths/scenario/kinds.h"
 #include "rths/scenario/run.h"
 
 namespace rths::scenario {
@@ -53,5 +54,9 @@ RunResult RunCharacterization(const Scenario& s, const RunOptions& o);
 LabRig CharacterizationLabRig(const Scenario& s);
 // What `rths run` prints for such a run.
 std::string FormatCharacterizationSummary(const nlohmann::json& summary);
+// `rths table` of this kind: one line per variant (e.g. --vary motion.current_A=0,0.4,0.8) with
+// the peaks, the energy per cycle, the equivalent viscous damping and the steady force of a
+// constant-velocity motion (null where the motion has none).
+std::vector<TableColumn> CharacterizationColumns();
 
 }  // namespace rths::scenario

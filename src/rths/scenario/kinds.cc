@@ -69,6 +69,7 @@ const std::vector<Kind>& Kinds() {
        .modes = {"virtual", "realtime", "lab"},
        .live_view = true,
        .format_summary = FormatCharacterizationSummary,
+       .table_columns = CharacterizationColumns(),
        .lab_rig = CharacterizationLabRig},
       {.name = "rotor_rtds",
        .matches = IsRotorRtds,

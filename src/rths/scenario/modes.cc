@@ -194,15 +194,65 @@ void StepLoop::EndLive(const char* reason) {
   o_.live->EndRun(LiveStatus(reason ? reason : "error"));
 }
 
+// Virtual mode: as fast as possible, progress every hundredth of the steps.
+void StepLoop::RunVirtual(const std::function<bool()>& step, std::uint64_t progress_steps) {
+  std::uint64_t k = 0;
+  const std::uint64_t every = std::max<std::uint64_t>(1, progress_steps / 100);
+  while (step()) {
+    if (o_.progress && ++k % every == 0) o_.progress(std::min(1.0, static_cast<double>(k) / progress_steps));
+  }
+  if (o_.progress) o_.progress(1.0);
+}
+
+// The live view reads the executive's live figures while it runs (never the step thread).
+void StepLoop::Publish(const runtime::RealtimeExecutive* e) {
+  std::lock_guard lock(live_mutex_);
+  live_ex_ = e;
+}
+
+// The per-step figures of one executive run appended to timing_.
+void StepLoop::KeepTiming(const runtime::RealtimeExecutive& e, std::uint64_t max_steps) {
+  if (!timing_.channel_count()) {
+    timing_.Add("rt_wakeup_latency_us", "us", "wake-up latency of the step: actual wake - deadline");
+    timing_.Add("rt_compute_us", "us", "compute time of the step (step end - wake)");
+    timing_.Add("rt_period_jitter_us", "us", "|actual period - nominal period| before the step");
+    timing_.Reserve(max_steps + 1);
+  }
+  auto w = e.wakeup_latency_us(), c = e.compute_us(), j = e.period_jitter_us();
+  for (std::size_t k = 0; k < w.size(); ++k) {
+    timing_.Set(0, w[k]);
+    timing_.Set(1, c[k]);
+    timing_.Set(2, j[k]);
+    timing_.Commit();
+  }
+}
+
+// The paced run; after an overrun abort, the failsafe's safe stop, paced like the rest of the
+// test, without the overrun abort.
+runtime::RealtimeReport StepLoop::RunPaced(const runtime::RealtimeOptions& ro, const std::function<bool()>& step,
+                                           const std::function<void(const char*)>& trip, std::uint64_t max_steps) {
+  runtime::RealtimeExecutive ex(ro);
+  Publish(&ex);
+  runtime::RealtimeReport rep = ex.Run(step, max_steps);
+  Publish(nullptr);
+  KeepTiming(ex, max_steps);
+  if (rep.aborted_on_overruns) {
+    trip("failsafe:overrun");
+    runtime::RealtimeOptions ramp = ro;
+    ramp.abort_after_overruns = 0;
+    runtime::RealtimeExecutive ex2(ramp);
+    Publish(&ex2);
+    ex2.Run(step, max_steps);
+    Publish(nullptr);
+    KeepTiming(ex2, max_steps);
+  }
+  return rep;
+}
+
 nlohmann::json StepLoop::Run(const std::function<bool()>& step, const std::function<void(const char*)>& trip,
                              std::uint64_t max_steps, std::uint64_t progress_steps) {
   if (o_.mode == "virtual") {
-    std::uint64_t k = 0;
-    const std::uint64_t every = std::max<std::uint64_t>(1, progress_steps / 100);
-    while (step()) {
-      if (o_.progress && ++k % every == 0) o_.progress(std::min(1.0, static_cast<double>(k) / progress_steps));
-    }
-    if (o_.progress) o_.progress(1.0);
+    RunVirtual(step, progress_steps);
     return nullptr;
   }
   // A paced step must not page-fault: the recording's pages are written once before the first
@@ -213,7 +263,6 @@ nlohmann::json StepLoop::Run(const std::function<bool()>& step, const std::funct
   ro.priority = o_.rt_priority;
   ro.cpu = o_.rt_cpu;
   ro.abort_after_overruns = o_.abort_after_overruns;
-  std::vector<std::string> warnings;
   ro.on_warning = [&](std::string w) {
     if (o_.message) o_.message("realtime: " + w);
   };
@@ -232,47 +281,11 @@ nlohmann::json StepLoop::Run(const std::function<bool()>& step, const std::funct
         o_.progress(std::min(1.0, static_cast<double>(done.load(std::memory_order_relaxed)) / progress_steps));
     }
   });
-  runtime::RealtimeExecutive ex(ro);
   runtime::RealtimeReport rep;
-  // The live view reads the executive's live figures while it runs (never the step thread).
-  auto publish = [&](const runtime::RealtimeExecutive* e) {
-    std::lock_guard lock(live_mutex_);
-    live_ex_ = e;
-  };
-  // The per-step figures of one executive run appended to timing_.
-  auto keep = [&](const runtime::RealtimeExecutive& e) {
-    if (!timing_.channel_count()) {
-      timing_.Add("rt_wakeup_latency_us", "us", "wake-up latency of the step: actual wake - deadline");
-      timing_.Add("rt_compute_us", "us", "compute time of the step (step end - wake)");
-      timing_.Add("rt_period_jitter_us", "us", "|actual period - nominal period| before the step");
-      timing_.Reserve(max_steps + 1);
-    }
-    auto w = e.wakeup_latency_us(), c = e.compute_us(), j = e.period_jitter_us();
-    for (std::size_t k = 0; k < w.size(); ++k) {
-      timing_.Set(0, w[k]);
-      timing_.Set(1, c[k]);
-      timing_.Set(2, j[k]);
-      timing_.Commit();
-    }
-  };
   try {
-    publish(&ex);
-    rep = ex.Run(counted, max_steps);
-    publish(nullptr);
-    keep(ex);
-    if (rep.aborted_on_overruns) {
-      // The failsafe's safe stop, paced like the rest of the test, without the overrun abort.
-      trip("failsafe:overrun");
-      runtime::RealtimeOptions ramp = ro;
-      ramp.abort_after_overruns = 0;
-      runtime::RealtimeExecutive ex2(ramp);
-      publish(&ex2);
-      ex2.Run(counted, max_steps);
-      publish(nullptr);
-      keep(ex2);
-    }
+    rep = RunPaced(ro, counted, trip, max_steps);
   } catch (...) {
-    publish(nullptr);
+    Publish(nullptr);
     finished = true;
     monitor.join();
     throw;

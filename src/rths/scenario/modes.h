@@ -35,6 +35,8 @@
 
 namespace rths::runtime {
 class RealtimeExecutive;
+struct RealtimeOptions;
+struct RealtimeReport;
 }
 
 namespace rths::scenario {
@@ -135,6 +137,11 @@ class StepLoop {
   const runtime::RealtimeExecutive* live_ex_ = nullptr;  // the executive running now
   nlohmann::json LiveStatus(const char* final_reason = nullptr);
   void EndLive(const char* reason);
+  void RunVirtual(const std::function<bool()>& step, std::uint64_t progress_steps);
+  runtime::RealtimeReport RunPaced(const runtime::RealtimeOptions& ro, const std::function<bool()>& step,
+                                   const std::function<void(const char*)>& trip, std::uint64_t max_steps);
+  void Publish(const runtime::RealtimeExecutive* e);
+  void KeepTiming(const runtime::RealtimeExecutive& e, std::uint64_t max_steps);
 };
 
 // `rths lab`: serves the lab side of a scenario over the lab link, one session after another
