@@ -6,6 +6,10 @@
 #   RTHS_RT_BENCH_SECONDS  seconds per rate and per program (default 10)
 #   RTHS_RT_PRIORITY       SCHED_FIFO priority of both (default 80)
 #   RTHS_RT_CPU            pin both to this CPU (default: not pinned)
+#   RTHS_RT_ROUNDS         interleaved rounds (default 1): each round runs, at each rate, rths then
+#                          cyclictest for RTHS_RT_BENCH_SECONDS each, so both see the same machine
+#                          state; with more than one round the table gives each round's p99 pair
+#                          and the median of the per-round p99 ratios
 #
 # Both lock memory (mlockall), sleep with clock_nanosleep(TIMER_ABSTIME) on CLOCK_MONOTONIC and
 # hold /dev/cpu_dma_latency at 0. Wake-up latency = actual wake − deadline in both programs.
@@ -28,18 +32,21 @@ fi
 mkdir -p runs/bench
 cmake --build "$build" -j2 --target realtime_latency_bench > /dev/null
 
-echo "== rths executive: ${seconds} s at 1000, 4000, 10000 Hz, SCHED_FIFO ${prio}${cpu:+, CPU $cpu}"
-"$build/bench/realtime_latency_bench" --benchmark_filter='^BM_RealtimeLatency/' \
-  --benchmark_out=runs/bench/realtime_latency.json --benchmark_out_format=json > /dev/null
-
-for interval in 1000 250 100; do
-  echo "== cyclictest: ${seconds} s at ${interval} µs"
-  cyclictest -q -m -p "$prio" -t1 -i "$interval" -D "$seconds" -h 20000 ${cpu:+-a "$cpu"} \
-    > "runs/bench/cyclictest_${interval}us.hist"
+rounds=${RTHS_RT_ROUNDS:-1}
+for round in $(seq 1 "$rounds"); do
+  for interval in 1000 250 100; do
+    rate=$((1000000 / interval))
+    echo "== round ${round}/${rounds}: rths executive then cyclictest, ${seconds} s each at ${rate} Hz, SCHED_FIFO ${prio}${cpu:+, CPU $cpu}"
+    "$build/bench/realtime_latency_bench" --benchmark_filter="^BM_RealtimeLatency/${rate}/" \
+      --benchmark_out="runs/bench/realtime_latency_${rate}hz_r${round}.json" --benchmark_out_format=json > /dev/null
+    cyclictest -q -m -p "$prio" -t1 -i "$interval" -D "$seconds" -h 20000 ${cpu:+-a "$cpu"} \
+      > "runs/bench/cyclictest_${interval}us_r${round}.hist"
+  done
 done
 
-/usr/bin/python3 - "$seconds" <<'PY'
-import json, math, sys
+/usr/bin/python3 - "$seconds" "$rounds" <<'PY'
+import json, math, statistics, sys
+rounds = int(sys.argv[2])
 
 def nearest_rank(hist, total, p):
     rank = max(1, math.ceil(p / 100 * total))
@@ -50,16 +57,9 @@ def nearest_rank(hist, total, p):
             return us
     return None  # in the overflow bucket
 
-rths = {}
-for b in json.load(open("runs/bench/realtime_latency.json"))["benchmarks"]:
-    rate = int(b["name"].split("/")[1])
-    rths[rate] = b
-
-rows = []
-for interval in (1000, 250, 100):
-    rate = 1_000_000 // interval
+def cyclictest(path):
     hist, total, mx, overflows = [], 0, None, 0
-    for line in open(f"runs/bench/cyclictest_{interval}us.hist"):
+    for line in open(path):
         if line.startswith("#"):
             if "Max Latencies" in line:
                 mx = int(line.split(":")[1].split()[0])
@@ -72,8 +72,23 @@ for interval in (1000, 250, 100):
             hist.append((us, n))
             total += n
     total += overflows
-    cyc = [nearest_rank(hist, total, p) for p in (50, 99, 99.9)] + [mx]
-    b = rths[rate]
+    return [nearest_rank(hist, total, p) for p in (50, 99, 99.9)] + [mx], total
+
+
+def rths_run(rate, r):
+    return json.load(open(f"runs/bench/realtime_latency_{rate}hz_r{r}.json"))["benchmarks"][0]
+
+
+rows, ratios = [], {}
+for interval in (1000, 250, 100):
+    rate = 1_000_000 // interval
+    pairs = []
+    for r in range(1, rounds + 1):
+        c, _ = cyclictest(f"runs/bench/cyclictest_{interval}us_r{r}.hist")
+        pairs.append((rths_run(rate, r)["slept_wake_p99"], c[1]))
+    ratios[rate] = pairs
+    cyc, total = cyclictest(f"runs/bench/cyclictest_{interval}us_r{rounds}.hist")
+    b = rths_run(rate, rounds)
     every = [b["wake_p50"], b["wake_p99"], b["wake_p999"], b["wake_max"]]
     slept = [b["slept_wake_p50"], b["slept_wake_p99"], b["slept_wake_p999"], b["slept_wake_max"]]
     rows.append(dict(rate=rate, interval=interval, steps=int(b["steps"]), slept_n=int(b["slept_steps"]),
@@ -94,4 +109,11 @@ for r in rows:
           f"   -i {r['interval']}")
     print(f"{'':>8} {'':>10} rths: {r['overruns']} overruns, period jitter p99 {r['jp99']:.1f} max "
           f"{r['jmax']:.1f}" + ("" if r["fifo"] else "  (SCHED_FIFO refused)"))
+if rounds > 1:
+    print()
+    print(f"interleaved rounds (the table above is the last round): p99 of steps that slept, rths / cyclictest [µs]")
+    for rate, pairs in ratios.items():
+        rs = [a / c for a, c in pairs if c]
+        cells = "  ".join(f"{a:.1f}/{c}" for a, c in pairs)
+        print(f"{rate:5d} Hz  {cells}   median ratio {statistics.median(rs):.2f}" if rs else f"{rate:5d} Hz  {cells}")
 PY
