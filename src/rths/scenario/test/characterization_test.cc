@@ -12,6 +12,7 @@
 #include "rths/runtime/telemetry.h"
 #include "rths/scenario/run.h"
 #include "rths/scenario/scenario.h"
+#include "rths/scenario/test/live_view_stub.h"
 
 namespace rths::scenario {
 namespace {
@@ -229,21 +230,7 @@ TEST(Characterization, RealtimeGivesExactlyTheVirtualRecording) {
   EXPECT_EQ(a.summary["energy_per_cycle_J"], b.summary["energy_per_cycle_J"]);
 }
 
-// A live view that keeps the run's registry and stop (what the dashboard gets), counting rows.
-class View final : public runtime::LiveView, runtime::RowConsumer {
- public:
-  void BeginRun(const runtime::LiveRun& run) override {
-    params = run.parameters;
-    stop = run.stop;
-  }
-  runtime::RowConsumer* rows() override { return this; }
-  void EndRun(const nlohmann::json&) override { ended = true; }
-  void OnRows(std::uint64_t, std::span<const double>, std::size_t n) override { rows_seen += n; }
-  runtime::ParameterRegistry* params = nullptr;
-  std::function<void()> stop;
-  std::uint64_t rows_seen = 0;
-  bool ended = false;
-};
+using test_support::View;  // scenario/test/live_view_stub.h
 
 // The dashboard's `current_scale` multiplies the held command from the next step on; its
 // operator stop ends the test.

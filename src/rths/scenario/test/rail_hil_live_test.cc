@@ -12,27 +12,14 @@
 #include "rths/runtime/telemetry.h"
 #include "rths/scenario/run.h"
 #include "rths/scenario/scenario.h"
+#include "rths/scenario/test/live_view_stub.h"
 
 namespace rths::scenario {
 namespace {
 
 std::string Rail() { return std::string(RTHS_SOURCE_DIR) + "/scenarios/rail_mr_hil.toml"; }
 
-// A live view that keeps the run's registry and stop (what the dashboard gets), counting rows.
-class View final : public runtime::LiveView, runtime::RowConsumer {
- public:
-  void BeginRun(const runtime::LiveRun& run) override {
-    params = run.parameters;
-    stop = run.stop;
-  }
-  runtime::RowConsumer* rows() override { return this; }
-  void EndRun(const nlohmann::json&) override { ended = true; }
-  void OnRows(std::uint64_t, std::span<const double>, std::size_t n) override { rows_seen += n; }
-  runtime::ParameterRegistry* params = nullptr;
-  std::function<void()> stop;
-  std::uint64_t rows_seen = 0;
-  bool ended = false;
-};
+using test_support::View;  // scenario/test/live_view_stub.h
 
 std::vector<std::vector<double>> Channels(const Recording& rec) {
   std::vector<std::vector<double>> out;
