@@ -10,9 +10,7 @@ namespace rths::hybrid {
 Motion InitialTarget(TestParts& parts) {
   parts.substructure->Reset();
   if (parts.substructure->differentiate_target()) return {};
-  const Motion m = parts.substructure->target();
-  const double ds = parts.scaling.displacement;
-  return {ds * m.x, ds * m.v, ds * m.a};
+  return parts.scaling.ToSpecimenMotion(parts.substructure->target());
 }
 
 HybridTest::HybridTest(TestParts parts) : p_(std::move(parts)) {
@@ -204,9 +202,8 @@ bool HybridTest::Step() noexcept {
 // (both second order), first-order differences until the history fills at the start from rest.
 void HybridTest::TargetMotion() noexcept {
   const Motion m = p_.substructure->target();
-  const double ds = p_.scaling.displacement;
   if (!p_.substructure->differentiate_target()) {
-    target_ = {ds * m.x, ds * m.v, ds * m.a};
+    target_ = p_.scaling.ToSpecimenMotion(m);
     return;
   }
   const double dt = p_.time.dt();

@@ -43,6 +43,9 @@ struct InterfaceScaling {
   double displacement = 0.2;
   double force = 0.5;
   double ToSpecimenDisplacement(double model_x) const noexcept { return displacement * model_x; }
+  Motion ToSpecimenMotion(const Motion& m) const noexcept {
+    return {displacement * m.x, displacement * m.v, displacement * m.a};
+  }
   double ToModelForce(double specimen_force) const noexcept { return force * specimen_force; }
   // A model-side force (e.g. a controller's desired force on the structure) as the specimen-side
   // force that gives it; 0 when the specimen is disconnected (force = 0).
