@@ -9,18 +9,31 @@ function(rths_library)
   add_library(rths::${ARG_NAME} ALIAS rths_${ARG_NAME})
 endfunction()
 
+# Unity builds (docs/performance.md, "Build and test from a fresh clone"). RTHS_UNITY_BUILD
+# (ON) compiles the sources of each library in batches of RTHS_UNITY_BATCH and those of each test
+# executable in batches of RTHS_UNITY_TEST_BATCH (CMake UNITY_BUILD): the headers (Eigen,
+# gtest, fmt, toml++, nlohmann-json) are parsed, and their shared templates instantiated and
+# compiled, once per batch instead of once per file. It pays on a fresh build (make demo, make
+# test, CI); a developer editing one file and rebuilding may prefer -DRTHS_UNITY_BUILD=OFF. Every
+# file's own helpers therefore live in a namespace of their own: in test files a namespace named
+# after the file, in library files names that say what they are.
+option(RTHS_UNITY_BUILD "Compile library and test sources in unity batches (faster fresh builds)" ON)
+set(RTHS_UNITY_BATCH 8 CACHE STRING "Library sources compiled together per unity batch")
+set(RTHS_UNITY_TEST_BATCH 4 CACHE STRING "Test sources compiled together per unity batch")
+if(RTHS_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE ${RTHS_UNITY_BATCH})
+endif()
+
 # rths_test_build_settings(target)
-#   How test code is compiled (docs/performance.md, "Build and test from a fresh clone"):
+#   How test code is compiled: in unity batches of RTHS_UNITY_TEST_BATCH (above), and at
 #   RTHS_TEST_OPT (-O1): the compile time of a test file is template instantiation (gtest, Eigen)
 #   and code generation, not parsing; -O1 compiles 15-40 % faster than -O3 and the libraries under
-#   test keep the build type's flags. RTHS_TEST_UNITY_BATCH > 0 compiles the sources of one test
-#   executable together in batches of that many (CMake unity build); off by default, since many
-#   test files of one executable define the same constants (kPi, kDt, kG) in anonymous namespaces.
-set(RTHS_TEST_UNITY_BATCH 0 CACHE STRING "Test sources compiled together per unity batch (0: unity build off)")
+#   test keep the build type's flags.
 set(RTHS_TEST_OPT "-O1" CACHE STRING "Optimisation of test code in optimised builds (empty: the build type's)")
 function(rths_test_build_settings target)
-  if(RTHS_TEST_UNITY_BATCH GREATER 0)
-    set_target_properties(${target} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE ${RTHS_TEST_UNITY_BATCH})
+  if(RTHS_UNITY_BUILD)
+    set_target_properties(${target} PROPERTIES UNITY_BUILD_BATCH_SIZE ${RTHS_UNITY_TEST_BATCH})
   endif()
   if(RTHS_TEST_OPT)
     target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:${RTHS_TEST_OPT}>)

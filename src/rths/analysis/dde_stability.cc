@@ -94,7 +94,7 @@ namespace {
 using detail::ChebyshevD;
 using detail::FirstOrder;
 
-constexpr std::string_view kFn = "rths::analysis::AnalyzeDelayStability";
+constexpr std::string_view kAnalyzeFn = "rths::analysis::AnalyzeDelayStability";
 using Complex = std::complex<double>;
 using CMatrix = Eigen::MatrixXcd;
 
@@ -163,19 +163,19 @@ double RightmostRealPart(const DelaySystem& system, double tau_s, int n_nodes) {
 DdeStabilityResult AnalyzeDelayStability(const DelaySystem& system,
                                          const DdeStabilityOptions& o) {
   if (!(o.grid_points >= 10 && o.grid_points <= 1000000)) {
-    throw ConfigError::At(kFn, "grid_points", fmt::format("{}", o.grid_points), "out of range",
-                          "integer in [10, 1000000]");
+    throw ConfigError::At(kAnalyzeFn, "grid_points", fmt::format("{}", o.grid_points),
+                          "out of range", "integer in [10, 1000000]");
   }
   if (!(o.w_min_ratio > 0.0 && o.w_min_ratio < 1.0)) {
-    throw ConfigError::At(kFn, "w_min_ratio", fmt::format("{}", o.w_min_ratio), "out of range",
-                          "(0, 1)");
+    throw ConfigError::At(kAnalyzeFn, "w_min_ratio", fmt::format("{}", o.w_min_ratio),
+                          "out of range", "(0, 1)");
   }
   if (!(o.chebyshev_nodes >= 2 && o.chebyshev_nodes <= 400)) {
-    throw ConfigError::At(kFn, "chebyshev_nodes", fmt::format("{}", o.chebyshev_nodes),
+    throw ConfigError::At(kAnalyzeFn, "chebyshev_nodes", fmt::format("{}", o.chebyshev_nodes),
                           "out of range", "integer in [2, 400]");
   }
   if (!(o.verify_margin > 0.0 && o.verify_margin < 0.5)) {
-    throw ConfigError::At(kFn, "verify_margin", fmt::format("{}", o.verify_margin),
+    throw ConfigError::At(kAnalyzeFn, "verify_margin", fmt::format("{}", o.verify_margin),
                           "out of range", "(0, 0.5)");
   }
   const DelaySystem s = detail::NormalizeDelaySystem(system);
@@ -189,10 +189,10 @@ DdeStabilityResult AnalyzeDelayStability(const DelaySystem& system,
     for (Complex z : roots0) scale = std::max(scale, std::abs(z));
     r.rightmost_real_at_zero = roots0.front().real();
     if (!(r.rightmost_real_at_zero < -1e-10 * scale)) {
-      throw ConfigError::At(kFn, "system", fmt::format("max Re s = {:.6g} 1/s at tau = 0",
-                                                       r.rightmost_real_at_zero),
-                            "not stable without delay",
-                            "M, C + Cd, K + Kd with all roots in the left half-plane");
+      throw ConfigError::At(
+          kAnalyzeFn, "system",
+          fmt::format("max Re s = {:.6g} 1/s at tau = 0", r.rightmost_real_at_zero),
+          "not stable without delay", "M, C + Cd, K + Kd with all roots in the left half-plane");
     }
   }
 

@@ -38,6 +38,11 @@ ConfigError ConfigError::At(std::string_view file, std::string_view key, std::st
   return ConfigError(FormatConfigMessage(file, key, value, problem, allowed));
 }
 
+void RequireValue(bool ok, std::string_view where, std::string_view key, double value,
+                  std::string_view problem) {
+  if (!ok) throw ConfigError::At(where, key, fmt::format("{}", value), problem);
+}
+
 void RequireInRange(bool ok, std::string_view file, std::string_view prefix, std::string_view field,
                     double value, std::string_view allowed) {
   if (ok) return;

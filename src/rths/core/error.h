@@ -27,6 +27,10 @@ class ConfigError : public std::runtime_error {
 void RequireInRange(bool ok, std::string_view file, std::string_view prefix, std::string_view field,
                     double value, std::string_view allowed);
 
+// Throws ConfigError::At(where, key, value, problem) unless ok: the check of one numeric key.
+void RequireValue(bool ok, std::string_view where, std::string_view key, double value,
+                  std::string_view problem);
+
 // Composes the one-line message used by ConfigError::At.
 std::string FormatConfigMessage(std::string_view file, std::string_view key,
                                 std::string_view value, std::string_view problem,

@@ -8,12 +8,11 @@
 #include <string>
 
 #include "rths/core/error.h"
+#include "rths/dampers/sdirk2.h"
 
 namespace rths::dampers {
 namespace {
 
-// Alexander's 2-stage SDIRK: γ = 1 − 1/√2, c = (γ, 1), b = (1 − γ, γ); stiffly accurate.
-const double kGamma = 1.0 - 1.0 / std::sqrt(2.0);
 constexpr double kKelvin = 273.15;
 // Newton scaling of [P1, P2, Q, x_r, v_r]: a typical magnitude of each change.
 constexpr std::array<double, 5> kScale = {1e5, 1e5, 1e-5, 1e-3, 1e-2};
@@ -399,17 +398,17 @@ void BmmDamper::SolveStage(double a, const State& b, double xk, const BmmFluid& 
 }
 
 void BmmDamper::Substep(double h, double xk0, double xk1, double i0, double i1) noexcept {
-  const double a = h * kGamma;
+  const double a = h * kSdirk2Gamma;
   // Stage 1 at t_n + γh.
-  const BmmFluid f1 = FluidAt(i0 + kGamma * (i1 - i0));
+  const BmmFluid f1 = FluidAt(i0 + kSdirk2Gamma * (i1 - i0));
   State y1 = y_;
-  SolveStage(a, y_, xk0 + kGamma * (xk1 - xk0), f1, &y1);
+  SolveStage(a, y_, xk0 + kSdirk2Gamma * (xk1 - xk0), f1, &y1);
   State k1;
   for (int i = 0; i < kStates; ++i) k1[i] = (y1[i] - y_[i]) / a;
   // Stage 2 at t_n + h; stiffly accurate: the new state is the stage value.
   const BmmFluid f2 = FluidAt(i1);
   State b;
-  for (int i = 0; i < kStates; ++i) b[i] = y_[i] + h * (1.0 - kGamma) * k1[i];
+  for (int i = 0; i < kStates; ++i) b[i] = y_[i] + h * (1.0 - kSdirk2Gamma) * k1[i];
   State y2 = b;
   SolveStage(a, b, xk1, f2, &y2);
   y_ = y2;

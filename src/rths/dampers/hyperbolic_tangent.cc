@@ -6,13 +6,12 @@
 #include <cmath>
 
 #include "rths/core/error.h"
+#include "rths/dampers/sdirk2.h"
 
 namespace rths::dampers {
 namespace {
 
-constexpr std::string_view kPrefix = "hyperbolic_tangent";
-// Alexander's 2-stage SDIRK: gamma = 1 - 1/sqrt(2), c = (gamma, 1), b = (1 - gamma, gamma).
-const double kGamma = 1.0 - 1.0 / std::sqrt(2.0);
+constexpr std::string_view kTanhPrefix = "hyperbolic_tangent";
 
 std::string Coefficients(const CurrentPolynomial& p) {
   return fmt::format("[{}, {}, {}, {}, {}]", p.a[0], p.a[1], p.a[2], p.a[3], p.a[4]);
@@ -72,24 +71,24 @@ void CurrentPolynomial::Validate(std::string_view file, std::string_view key, do
 }
 
 void MrTanhParams::Validate(std::string_view file) const {
-  driver.Validate(file, fmt::format("{}.driver", kPrefix));
+  driver.Validate(file, fmt::format("{}.driver", kTanhPrefix));
   const double i_max = driver.i_max;
   const std::pair<const char*, const CurrentPolynomial*> polys[] = {
       {"k1", &k1}, {"c1", &c1}, {"k2", &k2}, {"c2", &c2}, {"m", &m}, {"f0", &f0}, {"v0", &v0}};
   for (const auto& [name, p] : polys) {
-    p->Validate(file, fmt::format("{}.{}", kPrefix, name), i_max);
+    p->Validate(file, fmt::format("{}.{}", kTanhPrefix, name), i_max);
   }
   if (substeps < 1 || substeps > 1024) {
-    throw ConfigError::At(file, fmt::format("{}.substeps", kPrefix), fmt::format("{}", substeps),
-                          "out of range", "integer 1..1024");
+    throw ConfigError::At(file, fmt::format("{}.substeps", kTanhPrefix),
+                          fmt::format("{}", substeps), "out of range", "integer 1..1024");
   }
   if (newton_max_iterations < 2 || newton_max_iterations > 200) {
-    throw ConfigError::At(file, fmt::format("{}.newton_max_iterations", kPrefix),
+    throw ConfigError::At(file, fmt::format("{}.newton_max_iterations", kTanhPrefix),
                           fmt::format("{}", newton_max_iterations), "out of range",
                           "integer 2..200");
   }
   if (!(newton_tolerance > 0.0 && newton_tolerance <= 1e-3)) {
-    throw ConfigError::At(file, fmt::format("{}.newton_tolerance", kPrefix),
+    throw ConfigError::At(file, fmt::format("{}.newton_tolerance", kTanhPrefix),
                           fmt::format("{}", newton_tolerance), "out of range", "(0, 1e-3]");
   }
 }
@@ -210,16 +209,17 @@ void HyperbolicTangentDamper::SolveStage(double a, double by, double bw, double 
 
 void HyperbolicTangentDamper::Substep(double h, double x0, double xd0, double x1, double xd1,
                                       double i_f0, double i_f1) noexcept {
-  const double a = h * kGamma;
+  const double a = h * kSdirk2Gamma;
   // Stage 1 at t_n + gamma h.
-  const TanhCoefficients c1 = params_.CoefficientsAt(i_f0 + kGamma * (i_f1 - i_f0));
+  const TanhCoefficients c1 = params_.CoefficientsAt(i_f0 + kSdirk2Gamma * (i_f1 - i_f0));
   double y1, w1;
-  SolveStage(a, y_, w_, x0 + kGamma * (x1 - x0), xd0 + kGamma * (xd1 - xd0), c1, &y1, &w1);
+  SolveStage(a, y_, w_, x0 + kSdirk2Gamma * (x1 - x0), xd0 + kSdirk2Gamma * (xd1 - xd0), c1, &y1,
+             &w1);
   const double k1y = (y1 - y_) / a;
   const double k1w = (w1 - w_) / a;
   // Stage 2 at t_n + h; stiffly accurate: the new state is the stage value.
   const TanhCoefficients c2 = params_.CoefficientsAt(i_f1);
-  const double b = h * (1.0 - kGamma);
+  const double b = h * (1.0 - kSdirk2Gamma);
   double y2, w2;
   SolveStage(a, y_ + b * k1y, w_ + b * k1w, x1, xd1, c2, &y2, &w2);
   y_ = y2;

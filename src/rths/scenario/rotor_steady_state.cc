@@ -18,7 +18,6 @@
 namespace rths::scenario {
 namespace {
 
-constexpr const char* kLoadNames[] = {"F_X", "F_Y", "F_Z", "M_X", "M_Y", "M_Z"};
 constexpr const char* kRootNames[] = {"root_Fx", "root_Fy", "root_Fz", "root_Mx", "root_My", "root_Mz"};
 
 }  // namespace
@@ -121,7 +120,7 @@ nlohmann::json RotorSteadyStateSummary(const Scenario& s, const BuiltRotorSteady
     nlohmann::json h;
     for (int l = 0; l < 6; ++l) {
       const hybrid::Harmonic c = m.HubHarmonic(l, n);
-      h[kLoadNames[l]] = {{"cos", c.cos}, {"sin", c.sin}, {"amplitude", c.amplitude()}};
+      h[kHubLoadNames[l]] = {{"cos", c.cos}, {"sin", c.sin}, {"amplitude", c.amplitude()}};
     }
     return h;
   };
@@ -179,7 +178,9 @@ Recording RotorSteadyStateRecording(const hybrid::RotorSteadyState& m) {
   ch.push_back(rec.Add("f_d_work", "N", "work-equivalent damper force of the rotor step ending here"));
   ch.push_back(rec.Add("x_v", "1", "normalized restrictor opening x_V,norm"));
   for (const char* c : kRootNames) ch.push_back(rec.Add(c, c[5] == 'F' ? "N" : "N m", "one blade's root load, rotating frame"));
-  for (const char* c : kLoadNames) ch.push_back(rec.Add(c, c[0] == 'F' ? "N" : "N m", "hub load of all blades, nonrotating frame"));
+  for (const char* c : kHubLoadNames)
+    ch.push_back(
+        rec.Add(c, c[0] == 'F' ? "N" : "N m", "hub load of all blades, nonrotating frame"));
   rec.Reserve(static_cast<std::size_t>(n));
   for (int k = 0; k < n; ++k) {
     int c = 0;
@@ -238,7 +239,7 @@ std::string FormatRotorSteadyStateSummary(const nlohmann::json& j) {
   const int nb = j["blade"]["blades"].get<int>();
   const auto& h = j[fmt::format("hub_loads_{}rev", nb)];
   out += fmt::format("{}/rev hub loads (amplitude):", nb);
-  for (const char* n : kLoadNames)
+  for (const char* n : kHubLoadNames)
     out += fmt::format(" {}={:.1f}{}", n, h[n]["amplitude"].get<double>(), n[0] == 'F' ? " N" : " N m");
   out += "\n";
   out += fmt::format("J_XY {:.1f} N   peak damper force {:.2f} kN   peak piston velocity {:.1f} mm/s   min opening {:.3f}{}\n",

@@ -31,6 +31,9 @@
 
 namespace rths::scenario {
 
+// The hub loads' names in summary.json and signals.h5 (nonrotating frame, all blades).
+inline constexpr const char* kHubLoadNames[] = {"F_X", "F_Y", "F_Z", "M_X", "M_Y", "M_Z"};
+
 bool IsRotorSteadyState(const Scenario& s);
 
 struct BuiltRotorSteadyState {

@@ -27,8 +27,6 @@ namespace rths::scenario {
 namespace fs = std::filesystem;
 namespace {
 
-constexpr const char* kLoadNames[] = {"F_X", "F_Y", "F_Z", "M_X", "M_Y", "M_Z"};
-
 // A TOML literal for an override: integral values as integers (accepted by number and integer
 // keys alike), the rest with 17 significant digits.
 std::string Literal(double v) {
@@ -853,7 +851,7 @@ nlohmann::json AnalysisHeader(const SweepSpec& sp, const SweepResult& r) {
     grid.push_back({{"key", ax.key}, {"column", ax.column}, {"from", ax.from}, {"to", ax.to}, {"points", ax.points}});
   j["grid"] = grid;
   nlohmann::json hub = nlohmann::json::object();
-  for (int l = 0; l < 6; ++l) hub[kLoadNames[l]] = ref.hub5[l];
+  for (int l = 0; l < 6; ++l) hub[kHubLoadNames[l]] = ref.hub5[l];
   j["reference"] = {{"values", ReferenceValues(sp)},  {"J_XY_N", ref.jxy},
                     {"F_peak_N", ref.peak_force}, {"hub_5rev_amplitudes", hub},
                     {"z_R", {ref.z_r[0], ref.z_r[1], ref.z_r[2], ref.z_r[3]}},
@@ -923,7 +921,7 @@ nlohmann::json SpecialPointsJson(const SweepSpec& sp, const SweepResult& r, cons
       for (std::size_t a = 0; a < sp.axes.size(); ++a) v[sp.axes[a].key] = p.values[a];
     }
     nlohmann::json hn = nlohmann::json::object();
-    for (int l = 0; l < 6; ++l) hn[kLoadNames[l]] = Normalized(p.hub5[l], ref.hub5[l]);
+    for (int l = 0; l < 6; ++l) hn[kHubLoadNames[l]] = Normalized(p.hub5[l], ref.hub5[l]);
     special[SpecialPoints::kNames[i]] = {{"meaning", meaning[i]},       {"values", v},
                                          {"J_XY", p.jxy / ref.jxy},     {"F_peak", p.peak_force / ref.peak_force},
                                          {"hub_5rev", hn},              {"min_opening", p.min_opening},

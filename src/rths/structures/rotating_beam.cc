@@ -12,11 +12,6 @@
 namespace rths::structures {
 namespace {
 
-void Require(bool ok, std::string_view where, std::string_view key, double value,
-             std::string_view problem) {
-  if (!ok) throw ConfigError::At(where, key, fmt::format("{}", value), problem);
-}
-
 // 4-point Gauss–Legendre on [0, 1].
 constexpr int kGauss = 4;
 constexpr std::array<double, kGauss> kGaussX = {0.0694318442029737, 0.3300094782075719,
@@ -277,50 +272,54 @@ std::pair<int, double> Locate(const std::vector<double>& nodes, double s) {
 }  // namespace
 
 void RotatingBeamParams::Validate(std::string_view where) const {
-  Require(std::isfinite(hinge_offset) && hinge_offset >= 0, where, "hinge_offset", hinge_offset,
-          "must be finite and non-negative (m)");
-  Require(std::isfinite(radius) && radius > hinge_offset, where, "radius", radius,
-          "must be finite and larger than hinge_offset (m)");
-  Require(std::isfinite(rotor_speed) && rotor_speed >= 0, where, "rotor_speed", rotor_speed,
-          "must be finite and non-negative (rad/s)");
-  Require(std::isfinite(precone) && std::abs(precone) < std::numbers::pi / 4, where, "precone",
-          precone, "must be finite and below pi/4 in magnitude (rad)");
-  Require(std::isfinite(flap_hinge_spring) && flap_hinge_spring >= 0, where, "flap_hinge_spring",
-          flap_hinge_spring, "must be finite and non-negative (N m/rad)");
-  Require(std::isfinite(lag_hinge_spring) && lag_hinge_spring >= 0, where, "lag_hinge_spring",
-          lag_hinge_spring, "must be finite and non-negative (N m/rad)");
-  Require(!std::isnan(pitch_link_stiffness) && pitch_link_stiffness > 0, where,
-          "pitch_link_stiffness", pitch_link_stiffness, "must be positive (N m/rad; inf clamps)");
-  Require(std::isfinite(collective_pitch) && std::abs(collective_pitch) < std::numbers::pi / 2,
-          where, "collective_pitch", collective_pitch,
-          "must be finite and below pi/2 in magnitude (rad)");
-  Require(bending_elements >= 1 && bending_elements <= 2000, where, "bending_elements",
-          bending_elements, "must be in [1, 2000]");
-  Require(torsion_elements >= 1 && torsion_elements <= 4000, where, "torsion_elements",
-          torsion_elements, "must be in [1, 4000]");
-  Require(!sections.empty(), where, "sections", 0.0, "at least one section is needed");
+  RequireValue(std::isfinite(hinge_offset) && hinge_offset >= 0, where, "hinge_offset",
+               hinge_offset, "must be finite and non-negative (m)");
+  RequireValue(std::isfinite(radius) && radius > hinge_offset, where, "radius", radius,
+               "must be finite and larger than hinge_offset (m)");
+  RequireValue(std::isfinite(rotor_speed) && rotor_speed >= 0, where, "rotor_speed", rotor_speed,
+               "must be finite and non-negative (rad/s)");
+  RequireValue(std::isfinite(precone) && std::abs(precone) < std::numbers::pi / 4, where, "precone",
+               precone, "must be finite and below pi/4 in magnitude (rad)");
+  RequireValue(std::isfinite(flap_hinge_spring) && flap_hinge_spring >= 0, where,
+               "flap_hinge_spring", flap_hinge_spring, "must be finite and non-negative (N m/rad)");
+  RequireValue(std::isfinite(lag_hinge_spring) && lag_hinge_spring >= 0, where, "lag_hinge_spring",
+               lag_hinge_spring, "must be finite and non-negative (N m/rad)");
+  RequireValue(!std::isnan(pitch_link_stiffness) && pitch_link_stiffness > 0, where,
+               "pitch_link_stiffness", pitch_link_stiffness,
+               "must be positive (N m/rad; inf clamps)");
+  RequireValue(std::isfinite(collective_pitch) && std::abs(collective_pitch) < std::numbers::pi / 2,
+               where, "collective_pitch", collective_pitch,
+               "must be finite and below pi/2 in magnitude (rad)");
+  RequireValue(bending_elements >= 1 && bending_elements <= 2000, where, "bending_elements",
+               bending_elements, "must be in [1, 2000]");
+  RequireValue(torsion_elements >= 1 && torsion_elements <= 4000, where, "torsion_elements",
+               torsion_elements, "must be in [1, 4000]");
+  RequireValue(!sections.empty(), where, "sections", 0.0, "at least one section is needed");
   for (std::size_t j = 0; j < sections.size(); ++j) {
     const BladeSection& c = sections[j];
     const std::string k = fmt::format("sections[{}]", j);
-    Require(std::isfinite(c.s), where, k + ".s", c.s, "must be finite (m)");
+    RequireValue(std::isfinite(c.s), where, k + ".s", c.s, "must be finite (m)");
     if (j > 0)
-      Require(c.s > sections[j - 1].s, where, k + ".s", c.s, "stations must increase strictly");
-    Require(std::isfinite(c.mass_per_length) && c.mass_per_length > 0, where,
-            k + ".mass_per_length", c.mass_per_length, "must be finite and positive (kg/m)");
-    Require(std::isfinite(c.flap_stiffness) && c.flap_stiffness >= 0, where, k + ".flap_stiffness",
-            c.flap_stiffness, "must be finite and non-negative (N m^2)");
-    Require(std::isfinite(c.lag_stiffness) && c.lag_stiffness >= 0, where, k + ".lag_stiffness",
-            c.lag_stiffness, "must be finite and non-negative (N m^2)");
-    Require(std::isfinite(c.torsion_stiffness) && c.torsion_stiffness > 0, where,
-            k + ".torsion_stiffness", c.torsion_stiffness, "must be finite and positive (N m^2)");
-    Require(std::isfinite(c.polar_inertia) && c.polar_inertia > 0, where, k + ".polar_inertia",
-            c.polar_inertia, "must be finite and positive (kg m^2/m)");
+      RequireValue(c.s > sections[j - 1].s, where, k + ".s", c.s,
+                   "stations must increase strictly");
+    RequireValue(std::isfinite(c.mass_per_length) && c.mass_per_length > 0, where,
+                 k + ".mass_per_length", c.mass_per_length, "must be finite and positive (kg/m)");
+    RequireValue(std::isfinite(c.flap_stiffness) && c.flap_stiffness >= 0, where,
+                 k + ".flap_stiffness", c.flap_stiffness,
+                 "must be finite and non-negative (N m^2)");
+    RequireValue(std::isfinite(c.lag_stiffness) && c.lag_stiffness >= 0, where,
+                 k + ".lag_stiffness", c.lag_stiffness, "must be finite and non-negative (N m^2)");
+    RequireValue(std::isfinite(c.torsion_stiffness) && c.torsion_stiffness > 0, where,
+                 k + ".torsion_stiffness", c.torsion_stiffness,
+                 "must be finite and positive (N m^2)");
+    RequireValue(std::isfinite(c.polar_inertia) && c.polar_inertia > 0, where, k + ".polar_inertia",
+                 c.polar_inertia, "must be finite and positive (kg m^2/m)");
   }
   if (sections.size() > 1) {
-    Require(sections.front().s <= hinge_offset * (1 + 1e-12), where, "sections[0].s",
-            sections.front().s, "the stations must cover the blade from hinge_offset");
-    Require(sections.back().s >= radius * (1 - 1e-12), where, "sections[].s", sections.back().s,
-            "the stations must cover the blade to radius");
+    RequireValue(sections.front().s <= hinge_offset * (1 + 1e-12), where, "sections[0].s",
+                 sections.front().s, "the stations must cover the blade from hinge_offset");
+    RequireValue(sections.back().s >= radius * (1 - 1e-12), where, "sections[].s",
+                 sections.back().s, "the stations must cover the blade to radius");
   }
 }
 
@@ -403,7 +402,7 @@ double BeamMode::Derivative(double s) const {
 RotatingBeamModes SolveRotatingBeam(const RotatingBeamParams& p, int count,
                                     std::string_view where) {
   p.Validate(where);
-  Require(count >= 1, where, "count", count, "must be at least 1");
+  RequireValue(count >= 1, where, "count", count, "must be at least 1");
   RotatingBeamModes r;
   if (p.collective_pitch != 0.0) {
     SolveCoupledBending(p, count, r);
@@ -419,18 +418,18 @@ std::array<BladeMode, kBladeModes> ToBladeModes(const RotatingBeamModes& modes,
                                                 const RotatingBeamParams& p,
                                                 const BladeModeSelection& sel,
                                                 std::string_view where) {
-  Require(sel.flap >= 0 && sel.lag >= 0 && sel.twist >= 0 &&
-              sel.flap + sel.lag + sel.twist == kBladeModes,
-          where, "modes", sel.flap + sel.lag + sel.twist,
-          "flap + lag + twist mode counts must be 8");
-  Require(std::isfinite(sel.damper_station) && sel.damper_station >= p.hinge_offset &&
-              sel.damper_station <= p.radius,
-          where, "damper_station", sel.damper_station,
-          "must lie on the blade, between hinge_offset and radius (m)");
+  RequireValue(sel.flap >= 0 && sel.lag >= 0 && sel.twist >= 0 &&
+                   sel.flap + sel.lag + sel.twist == kBladeModes,
+               where, "modes", sel.flap + sel.lag + sel.twist,
+               "flap + lag + twist mode counts must be 8");
+  RequireValue(std::isfinite(sel.damper_station) && sel.damper_station >= p.hinge_offset &&
+                   sel.damper_station <= p.radius,
+               where, "damper_station", sel.damper_station,
+               "must lie on the blade, between hinge_offset and radius (m)");
   for (auto [v, key] : {std::pair{sel.flap_damping_ratio, "flap_damping_ratio"},
                         {sel.lag_damping_ratio, "lag_damping_ratio"},
                         {sel.twist_damping_ratio, "twist_damping_ratio"}})
-    Require(std::isfinite(v) && v >= 0 && v < 1, where, key, v, "must be in [0, 1)");
+    RequireValue(std::isfinite(v) && v >= 0 && v < 1, where, key, v, "must be in [0, 1)");
   struct Pick {
     const BeamMode* m;
     int order;  // flap, lag, twist for ties
@@ -438,8 +437,8 @@ std::array<BladeMode, kBladeModes> ToBladeModes(const RotatingBeamModes& modes,
   };
   std::vector<Pick> picks;
   auto take = [&](const std::vector<BeamMode>& v, int n, const char* kind, int order) {
-    Require(static_cast<int>(v.size()) >= n, where, kind, static_cast<double>(v.size()),
-            "too few modes solved for the selection");
+    RequireValue(static_cast<int>(v.size()) >= n, where, kind, static_cast<double>(v.size()),
+                 "too few modes solved for the selection");
     for (int k = 0; k < n; ++k) picks.push_back({&v[k], order, fmt::format("{}{}", kind, k + 1)});
   };
   take(modes.flap, sel.flap, "flap", 0);
@@ -453,8 +452,9 @@ std::array<BladeMode, kBladeModes> ToBladeModes(const RotatingBeamModes& modes,
   std::array<BladeMode, kBladeModes> out;
   for (int i = 0; i < kBladeModes; ++i) {
     const BeamMode& m = *picks[i].m;
-    Require(m.frequency_per_rev > 0, where, picks[i].name + ".frequency_per_rev",
-            m.frequency_per_rev, "the blade model needs a positive frequency (per rev, Ω > 0)");
+    RequireValue(m.frequency_per_rev > 0, where, picks[i].name + ".frequency_per_rev",
+                 m.frequency_per_rev,
+                 "the blade model needs a positive frequency (per rev, Ω > 0)");
     BladeMode& b = out[i];
     b.name = picks[i].name;
     b.kind = m.kind;

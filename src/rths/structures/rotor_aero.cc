@@ -14,11 +14,6 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-void Require(bool ok, std::string_view where, std::string_view key, double value,
-             std::string_view problem) {
-  if (!ok) throw ConfigError::At(where, key, fmt::format("{}", value), problem);
-}
-
 // Cos/sin harmonics of N samples: k = 0 the mean, k ≥ 1 (2/N) Σ x cos kψ, (2/N) Σ x sin kψ.
 void Harmonics(const Eigen::MatrixXd& x, int col, int kmax, double* c, double* s) {
   const int n = static_cast<int>(x.rows());
@@ -37,38 +32,38 @@ void Harmonics(const Eigen::MatrixXd& x, int col, int kmax, double* c, double* s
 }  // namespace
 
 void RotorAeroParams::Validate(std::string_view where) const {
-  Require(std::isfinite(chord) && chord > 0, where, "chord", chord, "must be positive (m)");
-  Require(std::isfinite(twist) && std::abs(twist) < 1.0, where, "twist", twist,
-          "must be finite and below 1 rad in magnitude");
-  Require(std::isfinite(root_cutout) && root_cutout >= 0, where, "root_cutout", root_cutout,
-          "must be finite and non-negative (m)");
-  Require(std::isfinite(tip_loss) && tip_loss > 0.5 && tip_loss <= 1.0, where, "tip_loss",
-          tip_loss, "must be in (0.5, 1]");
-  Require(std::isfinite(airfoil.lift_slope) && airfoil.lift_slope > 0, where, "lift_slope",
-          airfoil.lift_slope, "must be positive (1/rad)");
-  Require(std::isfinite(airfoil.cl_max) && airfoil.cl_max > 0, where, "cl_max", airfoil.cl_max,
-          "must be positive");
-  Require(std::isfinite(airfoil.cd0) && airfoil.cd0 >= 0, where, "cd0", airfoil.cd0,
-          "must be non-negative");
-  Require(std::isfinite(airfoil.cd1), where, "cd1", airfoil.cd1, "must be finite");
-  Require(std::isfinite(airfoil.cd2) && airfoil.cd2 >= 0, where, "cd2", airfoil.cd2,
-          "must be non-negative");
-  Require(std::isfinite(air_density) && air_density > 0, where, "air_density", air_density,
-          "must be positive (kg/m^3)");
-  Require(std::isfinite(flight_speed) && flight_speed >= 0, where, "flight_speed", flight_speed,
-          "must be non-negative (m/s)");
-  Require(std::isfinite(weight) && weight >= 0, where, "weight", weight,
-          "must be non-negative (N)");
-  Require(std::isfinite(fuselage_drag_area) && fuselage_drag_area >= 0, where,
-          "fuselage_drag_area", fuselage_drag_area, "must be non-negative (m^2)");
-  Require(azimuth_steps >= 8 && azimuth_steps % 2 == 0 && azimuth_steps <= 4096, where,
-          "azimuth_steps", azimuth_steps, "must be even, 8 to 4096");
-  Require(radial_stations >= 4 && radial_stations <= 4000, where, "radial_stations",
-          radial_stations, "must be 4 to 4000");
-  Require(flap_harmonics >= 0 && flap_harmonics < azimuth_steps / 2, where, "flap_harmonics",
-          flap_harmonics, "must be 0 (all) or below azimuth_steps / 2");
-  Require(harmonics >= 1 && 2 * harmonics < azimuth_steps, where, "harmonics", harmonics,
-          "must be at least 1 and below azimuth_steps / 2");
+  RequireValue(std::isfinite(chord) && chord > 0, where, "chord", chord, "must be positive (m)");
+  RequireValue(std::isfinite(twist) && std::abs(twist) < 1.0, where, "twist", twist,
+               "must be finite and below 1 rad in magnitude");
+  RequireValue(std::isfinite(root_cutout) && root_cutout >= 0, where, "root_cutout", root_cutout,
+               "must be finite and non-negative (m)");
+  RequireValue(std::isfinite(tip_loss) && tip_loss > 0.5 && tip_loss <= 1.0, where, "tip_loss",
+               tip_loss, "must be in (0.5, 1]");
+  RequireValue(std::isfinite(airfoil.lift_slope) && airfoil.lift_slope > 0, where, "lift_slope",
+               airfoil.lift_slope, "must be positive (1/rad)");
+  RequireValue(std::isfinite(airfoil.cl_max) && airfoil.cl_max > 0, where, "cl_max", airfoil.cl_max,
+               "must be positive");
+  RequireValue(std::isfinite(airfoil.cd0) && airfoil.cd0 >= 0, where, "cd0", airfoil.cd0,
+               "must be non-negative");
+  RequireValue(std::isfinite(airfoil.cd1), where, "cd1", airfoil.cd1, "must be finite");
+  RequireValue(std::isfinite(airfoil.cd2) && airfoil.cd2 >= 0, where, "cd2", airfoil.cd2,
+               "must be non-negative");
+  RequireValue(std::isfinite(air_density) && air_density > 0, where, "air_density", air_density,
+               "must be positive (kg/m^3)");
+  RequireValue(std::isfinite(flight_speed) && flight_speed >= 0, where, "flight_speed",
+               flight_speed, "must be non-negative (m/s)");
+  RequireValue(std::isfinite(weight) && weight >= 0, where, "weight", weight,
+               "must be non-negative (N)");
+  RequireValue(std::isfinite(fuselage_drag_area) && fuselage_drag_area >= 0, where,
+               "fuselage_drag_area", fuselage_drag_area, "must be non-negative (m^2)");
+  RequireValue(azimuth_steps >= 8 && azimuth_steps % 2 == 0 && azimuth_steps <= 4096, where,
+               "azimuth_steps", azimuth_steps, "must be even, 8 to 4096");
+  RequireValue(radial_stations >= 4 && radial_stations <= 4000, where, "radial_stations",
+               radial_stations, "must be 4 to 4000");
+  RequireValue(flap_harmonics >= 0 && flap_harmonics < azimuth_steps / 2, where, "flap_harmonics",
+               flap_harmonics, "must be 0 (all) or below azimuth_steps / 2");
+  RequireValue(harmonics >= 1 && 2 * harmonics < azimuth_steps, where, "harmonics", harmonics,
+               "must be at least 1 and below azimuth_steps / 2");
 }
 
 RotorAero::RotorAero(const RotatingBeamParams& beam, const RotatingBeamModes& modes,
@@ -77,11 +72,11 @@ RotorAero::RotorAero(const RotatingBeamParams& beam, const RotatingBeamModes& mo
     : beam_(beam), p_(p), blades_(blades), modes_(blade_modes) {
   p_.Validate(where);
   beam_.Validate(where);
-  Require(blades >= 1, where, "blades", blades, "must be at least 1");
-  Require(beam.rotor_speed > 0, where, "rotor_speed", beam.rotor_speed,
-          "the aerodynamics needs a rotating blade (rad/s)");
-  Require(beam.root == BladeRootType::kArticulated, where, "root", 0.0,
-          "the hub loads are computed through the hinge: articulated blades only");
+  RequireValue(blades >= 1, where, "blades", blades, "must be at least 1");
+  RequireValue(beam.rotor_speed > 0, where, "rotor_speed", beam.rotor_speed,
+               "the aerodynamics needs a rotating blade (rad/s)");
+  RequireValue(beam.root == BladeRootType::kArticulated, where, "root", 0.0,
+               "the hub loads are computed through the hinge: articulated blades only");
   omega_ = beam.rotor_speed;
   radius_ = beam.radius;
   e_ = beam.hinge_offset;

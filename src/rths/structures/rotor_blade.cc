@@ -8,34 +8,25 @@
 #include "rths/core/error.h"
 
 namespace rths::structures {
-namespace {
-
-void Require(bool ok, std::string_view where, std::string_view key, double value,
-             std::string_view problem) {
-  if (!ok) throw ConfigError::At(where, key, fmt::format("{}", value), problem);
-}
-
-}  // namespace
-
 void RotorBladeParams::Validate(std::string_view where) const {
-  Require(blades >= 1, where, "blades", blades, "must be at least 1");
-  Require(std::isfinite(rotor_speed) && rotor_speed > 0, where, "rotor_speed", rotor_speed,
-          "must be a finite positive angular speed (rad/s)");
+  RequireValue(blades >= 1, where, "blades", blades, "must be at least 1");
+  RequireValue(std::isfinite(rotor_speed) && rotor_speed > 0, where, "rotor_speed", rotor_speed,
+               "must be a finite positive angular speed (rad/s)");
   for (int i = 0; i < kBladeModes; ++i) {
     const BladeMode& m = modes[i];
     const std::string k = fmt::format("modes[{}]", i);
-    Require(std::isfinite(m.frequency_per_rev) && m.frequency_per_rev > 0, where,
-            k + ".frequency_per_rev", m.frequency_per_rev, "must be finite and positive");
-    Require(std::isfinite(m.damping_ratio) && m.damping_ratio >= 0 && m.damping_ratio < 1, where,
-            k + ".damping_ratio", m.damping_ratio, "must be in [0, 1)");
-    Require(std::isfinite(m.inertia) && m.inertia > 0, where, k + ".inertia", m.inertia,
-            "must be finite and positive (kg m^2)");
-    Require(std::isfinite(m.flap_rotation), where, k + ".flap_rotation", m.flap_rotation,
-            "must be finite");
-    Require(std::isfinite(m.lag_rotation), where, k + ".lag_rotation", m.lag_rotation,
-            "must be finite");
-    Require(std::isfinite(m.twist_rotation), where, k + ".twist_rotation", m.twist_rotation,
-            "must be finite");
+    RequireValue(std::isfinite(m.frequency_per_rev) && m.frequency_per_rev > 0, where,
+                 k + ".frequency_per_rev", m.frequency_per_rev, "must be finite and positive");
+    RequireValue(std::isfinite(m.damping_ratio) && m.damping_ratio >= 0 && m.damping_ratio < 1,
+                 where, k + ".damping_ratio", m.damping_ratio, "must be in [0, 1)");
+    RequireValue(std::isfinite(m.inertia) && m.inertia > 0, where, k + ".inertia", m.inertia,
+                 "must be finite and positive (kg m^2)");
+    RequireValue(std::isfinite(m.flap_rotation), where, k + ".flap_rotation", m.flap_rotation,
+                 "must be finite");
+    RequireValue(std::isfinite(m.lag_rotation), where, k + ".lag_rotation", m.lag_rotation,
+                 "must be finite");
+    RequireValue(std::isfinite(m.twist_rotation), where, k + ".twist_rotation", m.twist_rotation,
+                 "must be finite");
   }
   int flap = 0, lag = 0, twist = 0;
   for (const BladeMode& m : modes)
@@ -46,21 +37,21 @@ void RotorBladeParams::Validate(std::string_view where) const {
                           "the blade model has eight modes", "4 flap, 3 lag, 1 twist (any order)");
   for (auto [v, key] :
        {std::pair{beta0, "beta0"}, {zeta0, "zeta0"}, {theta0, "theta0"}, {a1, "a1"}, {b1, "b1"}})
-    Require(std::isfinite(v) && std::abs(v) < std::numbers::pi / 2, where, key, v,
-            "must be a finite angle below pi/2 in magnitude (rad)");
-  Require(hinge.allFinite() && hub_attachment.allFinite() && damper_arm.allFinite(), where,
-          "geometry", 0.0, "hinge, hub_attachment and damper_arm must be finite");
-  Require((hinge + damper_arm - hub_attachment).norm() > 1e-3, where, "hub_attachment",
-          (hinge + damper_arm - hub_attachment).norm(),
-          "damper attachment points must be at least 1 mm apart");
+    RequireValue(std::isfinite(v) && std::abs(v) < std::numbers::pi / 2, where, key, v,
+                 "must be a finite angle below pi/2 in magnitude (rad)");
+  RequireValue(hinge.allFinite() && hub_attachment.allFinite() && damper_arm.allFinite(), where,
+               "geometry", 0.0, "hinge, hub_attachment and damper_arm must be finite");
+  RequireValue((hinge + damper_arm - hub_attachment).norm() > 1e-3, where, "hub_attachment",
+               (hinge + damper_arm - hub_attachment).norm(),
+               "damper attachment points must be at least 1 mm apart");
   if (rf_cos.rows() != kBladeModes || rf_sin.rows() != kBladeModes ||
       rf_cos.cols() != rf_sin.cols() || rf_cos.cols() < 1)
     throw ConfigError::At(
         where, "rf_cos/rf_sin",
         fmt::format("{}x{} and {}x{}", rf_cos.rows(), rf_cos.cols(), rf_sin.rows(), rf_sin.cols()),
         "must both be 8 x (K+1) with K >= 0");
-  Require(rf_cos.allFinite() && rf_sin.allFinite(), where, "rf_cos/rf_sin", 0.0,
-          "have a non-finite entry");
+  RequireValue(rf_cos.allFinite() && rf_sin.allFinite(), where, "rf_cos/rf_sin", 0.0,
+               "have a non-finite entry");
   if (root_load_cos.size() > 0 || root_load_sin.size() > 0) {
     if (root_load_cos.rows() != 6 || root_load_sin.rows() != 6 ||
         root_load_cos.cols() != root_load_sin.cols())
@@ -69,12 +60,12 @@ void RotorBladeParams::Validate(std::string_view where) const {
                                         root_load_cos.cols(), root_load_sin.rows(),
                                         root_load_sin.cols()),
                             "must both be 6 x (K+1)");
-    Require(root_load_cos.allFinite() && root_load_sin.allFinite(), where,
-            "root_load_cos/root_load_sin", 0.0, "have a non-finite entry");
+    RequireValue(root_load_cos.allFinite() && root_load_sin.allFinite(), where,
+                 "root_load_cos/root_load_sin", 0.0, "have a non-finite entry");
   }
-  Require(root_load_steady.allFinite() && root_load_displacement.allFinite() &&
-              root_load_acceleration.allFinite(),
-          where, "root_load", 0.0, "has a non-finite entry");
+  RequireValue(root_load_steady.allFinite() && root_load_displacement.allFinite() &&
+                   root_load_acceleration.allFinite(),
+               where, "root_load", 0.0, "has a non-finite entry");
 }
 
 RotorBladeParams RepresentativeBlade5b3p5Hz() {

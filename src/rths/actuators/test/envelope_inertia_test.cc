@@ -11,7 +11,7 @@
 #include "rths/core/testing/limit_malloc.h"
 
 namespace rths::actuators {
-namespace {
+namespace envelope_inertia_test {
 
 constexpr double kPi = std::numbers::pi;
 
@@ -135,5 +135,5 @@ TEST(InertiaCompensatedLoadCell, RejectsBadParamsAndAllocatesNothing) {
   EXPECT_TRUE(std::isfinite(sum));
 }
 
-}  // namespace
+}  // namespace envelope_inertia_test
 }  // namespace rths::actuators

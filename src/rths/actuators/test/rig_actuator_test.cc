@@ -16,7 +16,7 @@
 #include "rths/identification/first_order_model.h"
 
 namespace rths::actuators {
-namespace {
+namespace rig_actuator_test {
 
 constexpr double kPi = std::numbers::pi;
 constexpr double kDt = 1e-3;
@@ -319,5 +319,5 @@ TEST(RigActuator, IdentifiedFirstOrderModelWithTheLagDamper) {
   EXPECT_LT(mon.peak(), 1.0);
 }
 
-}  // namespace
+}  // namespace rig_actuator_test
 }  // namespace rths::actuators

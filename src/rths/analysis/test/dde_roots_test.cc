@@ -14,7 +14,7 @@
 #include "rths/analysis/stability.h"
 
 namespace rths::analysis {
-namespace {
+namespace dde_roots_test {
 
 using Eigen::MatrixXd;
 using Complex = std::complex<double>;
@@ -254,5 +254,5 @@ TEST(DdeRoots, NewtonAndCollocationNearTheCrossing) {
             1e-8 * cd.omega_rad_s);
 }
 
-}  // namespace
+}  // namespace dde_roots_test
 }  // namespace rths::analysis

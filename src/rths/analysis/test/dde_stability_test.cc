@@ -12,7 +12,7 @@
 #include "rths/core/error.h"
 
 namespace rths::analysis {
-namespace {
+namespace dde_stability_test {
 
 using Eigen::MatrixXd;
 
@@ -253,5 +253,5 @@ TEST(PhaseDelay, UnwrappedBeyondPiAndPureGain) {
               testing::ThrowsMessage<ConfigError>(testing::HasSubstr("key 'num'")));
 }
 
-}  // namespace
+}  // namespace dde_stability_test
 }  // namespace rths::analysis

@@ -10,7 +10,7 @@
 #include "rths/core/error.h"
 
 namespace rths::analysis {
-namespace {
+namespace delay_test {
 
 using test::MultiSine;
 using test::Sine;
@@ -83,5 +83,5 @@ TEST(EstimateDelay, BadInputsThrow) {
               testing::ThrowsMessage<ConfigError>(testing::HasSubstr("identically zero")));
 }
 
-}  // namespace
+}  // namespace delay_test
 }  // namespace rths::analysis

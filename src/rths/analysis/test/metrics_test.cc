@@ -10,7 +10,7 @@
 #include "rths/core/error.h"
 
 namespace rths::analysis {
-namespace {
+namespace metrics_test {
 
 using test::Sine;
 
@@ -69,5 +69,5 @@ TEST(Metrics, BadInputsThrowNamingTheArgument) {
               testing::ThrowsMessage<ConfigError>(testing::HasSubstr("key 'dt' = 0")));
 }
 
-}  // namespace
+}  // namespace metrics_test
 }  // namespace rths::analysis

@@ -8,7 +8,7 @@
 #include "rths/core/error.h"
 
 namespace rths::analysis {
-namespace {
+namespace phase_delay_test {
 
 // A first-order lag G = g/(s + p) behind the first-order inverse of a mismatched pole,
 // C = (s + a)/b: C G = (g/b)(s + a)/(s + p), whose phase is atan(w/a) - atan(w/p), so the
@@ -47,5 +47,5 @@ TEST(ResidualDelay, UnwrappedForHighOrderPlantsAndRejectsBadFrequencies) {
   EXPECT_THROW(ResidualDelay(unit, lag4, std::nan("")), ConfigError);
 }
 
-}  // namespace
+}  // namespace phase_delay_test
 }  // namespace rths::analysis

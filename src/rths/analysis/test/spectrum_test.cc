@@ -14,7 +14,7 @@
 #include "rths/core/error.h"
 
 namespace rths::analysis {
-namespace {
+namespace spectrum_test {
 
 using test::Sine;
 
@@ -126,5 +126,5 @@ TEST(Spectrum, BadInputsThrow) {
               testing::ThrowsMessage<ConfigError>(testing::HasSubstr("holds no frequency bin")));
 }
 
-}  // namespace
+}  // namespace spectrum_test
 }  // namespace rths::analysis

@@ -12,7 +12,7 @@
 #include "rths/core/error.h"
 
 namespace rths::analysis {
-namespace {
+namespace stability_test {
 
 // Simulates m x'' + c x' + k x + c_e x'(t - tau) + k_e x(t - tau) = 0 from x = 1, v = 0 (constant
 // history for t <= 0) with RK4, the delayed state at half steps linearly interpolated, and
@@ -116,5 +116,5 @@ TEST(CriticalDelay, UnstableWithoutDelayThrows) {
               testing::ThrowsMessage<ConfigError>(testing::HasSubstr("key 'm' = 0")));
 }
 
-}  // namespace
+}  // namespace stability_test
 }  // namespace rths::analysis

@@ -11,7 +11,7 @@
 #include "rths/core/error.h"
 
 namespace rths::analysis {
-namespace {
+namespace sync_subspace_test {
 
 using test::MultiSine;
 using test::Sine;
@@ -61,5 +61,5 @@ TEST(SyncSubspace, ConstantDesiredThrows) {
               testing::ThrowsMessage<ConfigError>(testing::HasSubstr("constant")));
 }
 
-}  // namespace
+}  // namespace sync_subspace_test
 }  // namespace rths::analysis

@@ -14,7 +14,7 @@
 // (tracking.h), not from the implementation.
 
 namespace rths::analysis {
-namespace {
+namespace tracking_test {
 
 using test::MultiSine;
 using test::Sine;
@@ -183,5 +183,5 @@ TEST(BenchmarkCriteria, BadInputNamesTheArgument) {
               testing::ThrowsMessage<ConfigError>(testing::HasSubstr("longer than the measured")));
 }
 
-}  // namespace
+}  // namespace tracking_test
 }  // namespace rths::analysis

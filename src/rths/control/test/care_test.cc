@@ -12,7 +12,7 @@
 #include "test_support.h"
 
 namespace rths::control {
-namespace {
+namespace care_test {
 
 double RelDiff(const Eigen::MatrixXd& x, const Eigen::MatrixXd& ref) {
   return (x - ref).norm() / ref.norm();
@@ -159,5 +159,5 @@ TEST(Care, RejectsIndefiniteWeightAndUnstabilizableSystem) {
   EXPECT_THROW(SolveCare(a, bad, q, r), ConfigError);
 }
 
-}  // namespace
+}  // namespace care_test
 }  // namespace rths::control

@@ -10,7 +10,7 @@
 #include "rths/dampers/coil.h"
 
 namespace rths::control {
-namespace {
+namespace fuzzy_pi_current_test {
 
 // Centroid of N(0, σ²) truncated to [0, b], closed form.
 double TruncatedGaussianCentroid(double sigma, double b) {
@@ -214,5 +214,5 @@ TEST(FuzzyPiCurrent, BadParametersNameTheKey) {
   EXPECT_THROW(dampers::Coil{coil}, ConfigError);
 }
 
-}  // namespace
+}  // namespace fuzzy_pi_current_test
 }  // namespace rths::control

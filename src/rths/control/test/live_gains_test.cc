@@ -24,7 +24,7 @@
 #include "test_support.h"
 
 namespace rths::control {
-namespace {
+namespace live_gains_test {
 
 constexpr double kDt = 1e-3;
 constexpr double kKN = 1e3;
@@ -329,5 +329,5 @@ TEST(LiveGains, UpdateWithBoundGainsAllocatesNothing) {
   EXPECT_TRUE(std::isfinite(sink));
 }
 
-}  // namespace
+}  // namespace live_gains_test
 }  // namespace rths::control

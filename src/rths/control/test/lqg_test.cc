@@ -12,7 +12,7 @@
 #include "test_support.h"
 
 namespace rths::control {
-namespace {
+namespace lqg_test {
 
 constexpr double kDt = 1e-3;
 
@@ -175,5 +175,5 @@ TEST(LqgDesign, RejectsBadInputsNamingTheKey) {
   expect_key(s, "building");
 }
 
-}  // namespace
+}  // namespace lqg_test
 }  // namespace rths::control

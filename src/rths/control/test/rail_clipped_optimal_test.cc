@@ -27,7 +27,7 @@
 #include "test_support.h"
 
 namespace rths::control {
-namespace {
+namespace rail_clipped_optimal_test {
 
 constexpr double kDt = 1e-3;
 
@@ -494,5 +494,5 @@ TEST(RailClippedOptimal, DirectCouplingWith200kNDamperBeatsPassiveOffAndOn) {
   EXPECT_GT(on.peak_rod_force, 0.5 * 225e3);
 }
 
-}  // namespace
+}  // namespace rail_clipped_optimal_test
 }  // namespace rths::control

@@ -13,7 +13,7 @@
 #include "rths/structures/rail_vehicle.h"
 
 namespace rths::control {
-namespace {
+namespace rail_skyhook_closed_loop_test {
 
 struct Rms {
   double acceleration = 0.0, velocity = 0.0;
@@ -73,5 +73,5 @@ TEST(RailSkyhookClosedLoop, SkyhookReducesCarbodyRmsAgainstPassive) {
   }
 }
 
-}  // namespace
+}  // namespace rail_skyhook_closed_loop_test
 }  // namespace rths::control

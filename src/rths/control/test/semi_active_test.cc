@@ -16,7 +16,7 @@
 #include "test_support.h"
 
 namespace rths::control {
-namespace {
+namespace semi_active_test {
 
 constexpr double kDt = 1e-3;
 constexpr double kKN = 1e3;
@@ -323,5 +323,5 @@ TEST(Controllers, UpdateAllocatesNothing) {
   EXPECT_GT(control_sample.count(), 0u);
 }
 
-}  // namespace
+}  // namespace semi_active_test
 }  // namespace rths::control

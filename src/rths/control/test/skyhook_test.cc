@@ -11,7 +11,7 @@
 #include "rths/core/testing/limit_malloc.h"
 
 namespace rths::control {
-namespace {
+namespace skyhook_test {
 
 constexpr double kDt = 1e-3;
 
@@ -141,5 +141,5 @@ TEST(Skyhook, BadParametersNameTheKey) {
   EXPECT_THROW(p.Validate(), ConfigError);
 }
 
-}  // namespace
+}  // namespace skyhook_test
 }  // namespace rths::control

@@ -12,7 +12,7 @@
 #include "rths/core/testing/limit_malloc.h"
 
 namespace rths::dampers {
-namespace {
+namespace bmm_damper_test {
 
 constexpr double kPi = std::numbers::pi;
 
@@ -216,11 +216,11 @@ TEST(BmmDamper, TimeStepConvergenceAtOneMillisecond) {
   EXPECT_LT(errs[0], 0.02 * peak);
 }
 
-}  // namespace
+}  // namespace bmm_damper_test
 }  // namespace rths::dampers
 
 namespace rths::dampers {
-namespace {
+namespace bmm_damper_test {
 
 // Issue 4 item 3: colder fluid, more force. At constant velocity the ratio of the forces at 20,
 // 31 and 45 °C equals that of the exact steady solutions with μ1(T) and τ1(T) of the model.
@@ -422,5 +422,5 @@ TEST(BmmDamper, ResetStartsAtStaticEquilibrium) {
   EXPECT_DOUBLE_EQ(d.state()[0], 2e6);
 }
 
-}  // namespace
+}  // namespace bmm_damper_test
 }  // namespace rths::dampers

@@ -8,7 +8,7 @@
 #include "rths/core/testing/limit_malloc.h"
 
 namespace rths::dampers {
-namespace {
+namespace coil_test {
 
 // Seed 003 Eq. (16) step response: 0 before T_d, then 1 − e^{−(t − T_d)/τ}; and a ramp input
 // (which the first-order hold integrates exactly): u = t → y = (t − T_d) − τ (1 − e^{−(t−T_d)/τ}).
@@ -56,5 +56,5 @@ TEST(Coil, ExactRlResponseAndErrors) {
   }
 }
 
-}  // namespace
+}  // namespace coil_test
 }  // namespace rths::dampers

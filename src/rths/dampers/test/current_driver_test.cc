@@ -10,7 +10,7 @@
 #include "rths/core/testing/limit_malloc.h"
 
 namespace rths::dampers {
-namespace {
+namespace current_driver_test {
 
 using Complex = std::complex<double>;
 
@@ -257,5 +257,5 @@ TEST(CurrentDriver, AdvanceAllocatesNothing) {
   EXPECT_EQ(counter.count(), 0u);
 }
 
-}  // namespace
+}  // namespace current_driver_test
 }  // namespace rths::dampers

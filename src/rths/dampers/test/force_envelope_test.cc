@@ -9,7 +9,7 @@
 #include "rths/dampers/linear_viscous.h"
 
 namespace rths::dampers {
-namespace {
+namespace force_envelope_test {
 
 // A damper whose force is (c0 + c1 i) v: its envelope between i = 0 and 1 is known in closed
 // form, [c0 v, (c0 + c1) v] ordered, and linear interpolation on the grid is exact for it.
@@ -54,5 +54,5 @@ TEST(ForceEnvelope, BmmEnvelopeIsDissipativeAndOrderedByCurrent) {
   }
 }
 
-}  // namespace
+}  // namespace force_envelope_test
 }  // namespace rths::dampers

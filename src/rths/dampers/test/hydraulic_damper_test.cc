@@ -10,7 +10,7 @@
 #include "rths/core/testing/limit_malloc.h"
 
 namespace rths::dampers {
-namespace {
+namespace hydraulic_damper_test {
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -466,5 +466,5 @@ TEST(HydraulicDamper, RejectsBadParameters) {
   EXPECT_THROW(HydraulicDamper{p}, ConfigError);
 }
 
-}  // namespace
+}  // namespace hydraulic_damper_test
 }  // namespace rths::dampers

@@ -14,7 +14,7 @@
 #include "rths/core/testing/limit_malloc.h"
 
 namespace rths::dampers {
-namespace {
+namespace hyperbolic_tangent_test {
 
 constexpr double kPi = std::numbers::pi;
 
@@ -395,5 +395,5 @@ TEST(HyperbolicTangent, NonFiniteInputMakesItUnhealthy) {
   EXPECT_TRUE(d.healthy());
 }
 
-}  // namespace
+}  // namespace hyperbolic_tangent_test
 }  // namespace rths::dampers

@@ -7,7 +7,7 @@
 #include "rths/core/error.h"
 
 namespace rths::dampers {
-namespace {
+namespace linear_viscous_test {
 
 TEST(LinearViscous, DissipatesPiCOmegaXSquaredPerCycle) {
   const double c = 2.0e5, k = 1.0e5, X = 0.01, f = 2.0, w = 2 * M_PI * f;
@@ -33,5 +33,5 @@ TEST(LinearViscous, RejectsNegativeDamping) {
   EXPECT_THROW(LinearViscous({1.0, NAN}), ConfigError);
 }
 
-}  // namespace
+}  // namespace linear_viscous_test
 }  // namespace rths::dampers

@@ -9,7 +9,7 @@
 #include "rths/core/testing/limit_malloc.h"
 
 namespace rths::dampers {
-namespace {
+namespace piecewise_linear_relief_test {
 
 constexpr double kPi = 3.14159265358979323846;
 
@@ -104,5 +104,5 @@ TEST(PiecewiseLinearRelief, AdvanceAllocatesNothingAndRejectsBadInput) {
   EXPECT_THROW(PiecewiseLinearRelief{bad}, ConfigError);
 }
 
-}  // namespace
+}  // namespace piecewise_linear_relief_test
 }  // namespace rths::dampers

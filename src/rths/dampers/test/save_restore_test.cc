@@ -20,7 +20,7 @@
 #include "rths/dampers/unmodelled_effects.h"
 
 namespace rths::dampers {
-namespace {
+namespace save_restore_test {
 
 struct Case {
   std::string name;
@@ -126,5 +126,5 @@ TEST(DamperState, HydraulicEventLogOfRevertedTrialsIsRolledBack) {
   EXPECT_GT(once.event_count(), 0);  // the valves did open and close
 }
 
-}  // namespace
+}  // namespace save_restore_test
 }  // namespace rths::dampers

@@ -14,7 +14,7 @@
 #include "rths/core/testing/limit_malloc.h"
 
 namespace rths::dampers {
-namespace {
+namespace spencer_bouc_wen_test {
 
 constexpr double kPi = std::numbers::pi;
 
@@ -265,5 +265,5 @@ TEST(SpencerBoucWen, CommandIsClampedAndAdvanceAllocatesNothing) {
   EXPECT_EQ(d.u(), 0.0);
 }
 
-}  // namespace
+}  // namespace spencer_bouc_wen_test
 }  // namespace rths::dampers

@@ -9,7 +9,7 @@
 #include "rths/dampers/linear_viscous.h"
 
 namespace rths::dampers {
-namespace {
+namespace unmodelled_effects_test {
 
 // A base whose force is its command, to observe the field lag directly.
 class CommandEcho final : public Damper {
@@ -79,5 +79,5 @@ TEST(UnmodelledEffects, InertiaAndBadInput) {
   EXPECT_THROW(bad.Validate(), ConfigError);
 }
 
-}  // namespace
+}  // namespace unmodelled_effects_test
 }  // namespace rths::dampers

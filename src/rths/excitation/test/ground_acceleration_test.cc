@@ -7,7 +7,7 @@
 #include "rths/excitation/test/test_util.h"
 
 namespace rths::excitation {
-namespace {
+namespace ground_acceleration_test {
 
 using test::CommittedRecord;
 using test::ExpectConfigError;
@@ -64,5 +64,5 @@ TEST(GroundAccelerationTable, ElCentroAt1024Hz) {
   EXPECT_EQ(padded.At(512), table.At(512));
 }
 
-}  // namespace
+}  // namespace ground_acceleration_test
 }  // namespace rths::excitation

@@ -12,7 +12,7 @@
 #include "rths/excitation/test/test_util.h"
 
 namespace rths::excitation {
-namespace {
+namespace record_reader_test {
 
 using test::CommittedRecord;
 using test::ExpectConfigError;
@@ -402,5 +402,5 @@ TEST(ReadGroundMotionErrors, UnknownFormatAndUnitsNames) {
                     {"s.toml", "'units' = \"cm/s2\"", "g, m/s2"});
 }
 
-}  // namespace
+}  // namespace record_reader_test
 }  // namespace rths::excitation

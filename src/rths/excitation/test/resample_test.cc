@@ -14,7 +14,7 @@
 #include "rths/excitation/test/test_util.h"
 
 namespace rths::excitation {
-namespace {
+namespace resample_test {
 
 using test::CommittedRecord;
 using test::ExpectConfigError;
@@ -297,5 +297,5 @@ TEST(ResampleErrors, BadInputs) {
                     {"s.toml", "'resample' = \"spline\"", "cubic", "cubic_natural", "linear"});
 }
 
-}  // namespace
+}  // namespace resample_test
 }  // namespace rths::excitation

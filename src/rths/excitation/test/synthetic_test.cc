@@ -11,7 +11,7 @@
 #include "rths/excitation/test/test_util.h"
 
 namespace rths::excitation {
-namespace {
+namespace synthetic_test {
 
 using test::ExpectConfigError;
 constexpr double kG = units::kStandardGravity;
@@ -304,5 +304,5 @@ TEST(SyntheticErrors, OutOfRangeParametersNameTheirKey) {
       "envelope.eta");
 }
 
-}  // namespace
+}  // namespace synthetic_test
 }  // namespace rths::excitation

@@ -9,7 +9,7 @@
 #include "rths/core/error.h"
 
 namespace rths::excitation {
-namespace {
+namespace track_irregularity_test {
 
 // Composite Simpson on a logarithmic grid (Ω = e^u, dΩ = Ω du) of g over [lo, hi].
 template <class G>
@@ -150,5 +150,5 @@ TEST(TrackIrregularity, BadSpecNamesTheKey) {
   EXPECT_THROW(s.Validate(), ConfigError);
 }
 
-}  // namespace
+}  // namespace track_irregularity_test
 }  // namespace rths::excitation

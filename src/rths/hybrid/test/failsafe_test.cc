@@ -5,7 +5,7 @@
 #include <cmath>
 
 namespace rths::hybrid {
-namespace {
+namespace failsafe_test {
 
 TEST(Failsafe, LimitsTripWithTheirReason) {
   FailsafeConfig c;
@@ -185,5 +185,5 @@ TEST(Failsafe, SustainedOscillationAboveTheExcitationBandTrips) {
   EXPECT_THROW(Failsafe(c, dt), std::exception);
 }
 
-}  // namespace
+}  // namespace failsafe_test
 }  // namespace rths::hybrid

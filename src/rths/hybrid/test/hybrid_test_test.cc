@@ -19,7 +19,7 @@
 #include "rths/structures/linear_mdof.h"
 
 namespace rths::hybrid {
-namespace {
+namespace hybrid_test_test {
 
 // A linear spring specimen: F = k x (test double for the delay-instability check).
 class SpringSpecimen : public dampers::Damper {
@@ -357,5 +357,5 @@ TEST(HybridTest, LiveMaxCurrentZeroTurnsTheClippedOptimalCommandOffFromTheNextSt
   EXPECT_GT(peak_force_after, 1e3);  // the loop kept running with a loaded damper
 }
 
-}  // namespace
+}  // namespace hybrid_test_test
 }  // namespace rths::hybrid

@@ -14,7 +14,7 @@
 #include "rths/hybrid/hybrid_test.h"
 
 namespace rths::hybrid {
-namespace {
+namespace prescribed_motion_test {
 
 constexpr double kPi = std::numbers::pi;
 
@@ -129,5 +129,5 @@ TEST(PrescribedMotion, StepAllocatesNothing) {
   EXPECT_EQ(counter.count(), 0u);
 }
 
-}  // namespace
+}  // namespace prescribed_motion_test
 }  // namespace rths::hybrid

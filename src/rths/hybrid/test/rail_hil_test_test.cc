@@ -17,7 +17,7 @@
 #include "rths/dampers/bmm_damper.h"
 
 namespace rths::hybrid {
-namespace {
+namespace rail_hil_test_test {
 
 // A specimen whose force is proportional to the coil current: F = g i (every force is
 // achievable, of either sign), so the exact inverse is i = F_d / g.
@@ -240,5 +240,5 @@ TEST(RailHil, MissingPartsAreRejected) {
   EXPECT_THROW(Make(std::move(q)), std::invalid_argument);  // a track shorter than the test
 }
 
-}  // namespace
+}  // namespace rail_hil_test_test
 }  // namespace rths::hybrid

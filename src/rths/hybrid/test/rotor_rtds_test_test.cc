@@ -17,7 +17,7 @@
 #include "rths/dampers/piecewise_linear_relief.h"
 
 namespace rths::hybrid {
-namespace {
+namespace rotor_rtds_test_test {
 
 using structures::kBladeModes;
 
@@ -368,5 +368,5 @@ TEST(RotorRtds, LiveGammaOverridesTheRampAndNaNFollowsIt) {
   }
 }
 
-}  // namespace
+}  // namespace rotor_rtds_test_test
 }  // namespace rths::hybrid

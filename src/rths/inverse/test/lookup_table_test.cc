@@ -12,7 +12,7 @@
 #include "rths/core/random.h"
 
 namespace rths::inverse {
-namespace {
+namespace lookup_table_test {
 
 // F = a + b v + (c + d v) I: bilinear in (v, I), monotone in I with the sign of v when c = 0.
 double Bilinear(double v, double i) { return 30.0 * v + (900.0 * v + 4000.0 * v) * i + 15000.0 * v; }
@@ -122,11 +122,11 @@ TEST(LookupTable, CharacterizationMatchesTheSteadyForceOfTheTanhModel) {
   }
 }
 
-}  // namespace
+}  // namespace lookup_table_test
 }  // namespace rths::inverse
 
 namespace rths::inverse {
-namespace {
+namespace lookup_table_test {
 
 // The Fig. 9-calibrated BMM (data/dampers/bmm_seed003_fig9.toml) at 5 mm/s: at 1 Hz the stroke
 // (1.25 mm) is taken by the Maxwell spring before the gap yields at high current, so the "steady"
@@ -149,5 +149,5 @@ TEST(LookupTable, MinimumAmplitudeKeepsAStrongDamperYielding) {
   EXPECT_THROW(spec.Validate(), ConfigError);
 }
 
-}  // namespace
+}  // namespace lookup_table_test
 }  // namespace rths::inverse

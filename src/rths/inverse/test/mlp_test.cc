@@ -8,7 +8,7 @@
 #include "rths/core/testing/limit_malloc.h"
 
 namespace rths::inverse {
-namespace {
+namespace mlp_test {
 
 // A smooth function the network does not contain: f(x1, x2) = sin(2 x1) + 0.5 x2² on [-1.5, 1.5]
 // x [-1, 1], in physical units offset and scaled (so the min–max scaling is exercised).
@@ -77,5 +77,5 @@ TEST(MlpLmBr, FitsNoiseFreeDataClosely) {
   EXPECT_NEAR(yv, net.output_min + (acc + 1) * 0.5 * (net.output_max - net.output_min), 1e-12);
 }
 
-}  // namespace
+}  // namespace mlp_test
 }  // namespace rths::inverse

@@ -14,7 +14,7 @@
 #include "rths/inverse/test/test_util.h"
 
 namespace rths::inverse {
-namespace {
+namespace model_file_test {
 
 using nlohmann::json;
 
@@ -175,5 +175,5 @@ TEST(ModelFile, CorruptLookupTables) {
   }
 }
 
-}  // namespace
+}  // namespace model_file_test
 }  // namespace rths::inverse

@@ -17,7 +17,7 @@
 #include "rths/scenario/scenario.h"
 
 namespace rths::inverse {
-namespace {
+namespace tf_bpnn_test {
 
 constexpr double kPi = std::numbers::pi;
 
@@ -341,5 +341,5 @@ TEST(TfBpnnTraining, ForceFollowingHIsLearntBetterOnTheSeedBmm) {
   EXPECT_LT(follows.metrics.primary_test_mse_A2, 2 * 0.0011);
 }
 
-}  // namespace
+}  // namespace tf_bpnn_test
 }  // namespace rths::inverse

@@ -22,7 +22,7 @@
 #include "rths/dampers/linear_viscous.h"
 
 namespace rths::lablink {
-namespace {
+namespace simapp_test {
 
 class RawClient {
  public:
@@ -542,5 +542,5 @@ TEST(SimApp, DamperThatCannotSaveItsStateIsRefused) {
   }
 }
 
-}  // namespace
+}  // namespace simapp_test
 }  // namespace rths::lablink

@@ -20,7 +20,7 @@
 #include "rths/core/testing/limit_malloc.h"
 
 namespace rths::lablink {
-namespace {
+namespace udp_link_test {
 
 const Layout kLayout{1000.0, {"x_cmd_m", "current_A"}, {"force_N", "x_meas_m"}};
 
@@ -497,5 +497,5 @@ TEST(LabLink, IdleRigReturns) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 1.0);
 }
 
-}  // namespace
+}  // namespace udp_link_test
 }  // namespace rths::lablink

@@ -12,7 +12,7 @@
 #include "rths/core/testing/limit_malloc.h"
 
 namespace rths::lablink {
-namespace {
+namespace wire_test {
 
 std::span<const std::uint8_t> Bytes(const DatagramBuffer& b, std::size_t n) { return {b.data(), n}; }
 
@@ -182,5 +182,5 @@ TEST(Wire, DatagramsFromAnIndependentEncoderDecode) {
   EXPECT_EQ(Decode(read("nan_value"), &h, &p), DecodeError::kBadValue);
 }
 
-}  // namespace
+}  // namespace wire_test
 }  // namespace rths::lablink

@@ -10,7 +10,7 @@
 #include "rths/scenario/scenario.h"
 
 namespace rths::scenario {
-namespace {
+namespace benchmark_validation_test {
 
 namespace fs = std::filesystem;
 
@@ -93,11 +93,11 @@ TEST(Seed002, SemiActiveCasesComplete) {
   }
 }
 
-}  // namespace
+}  // namespace benchmark_validation_test
 }  // namespace rths::scenario
 
 namespace rths::scenario {
-namespace {
+namespace benchmark_validation_test {
 
 // A third-order polynomial extrapolation with the full 29/1024 s lead on the Lehigh emulation
 // drives the MR damper into a bounded high-frequency limit cycle (±250–380 kN chatter that does
@@ -115,5 +115,5 @@ TEST(Seed002, CompensatorLimitCycleTripsTheOscillationWatchOrTheForceLimit) {
   EXPECT_EQ(Summary({"control=passive_on", "setup=lehigh"})["stop"]["reason"], "completed");
 }
 
-}  // namespace
+}  // namespace benchmark_validation_test
 }  // namespace rths::scenario

@@ -19,7 +19,7 @@
 #include "rths/scenario/rotor_steady_state.h"
 
 namespace rths::scenario {
-namespace {
+namespace blade_aero_config_test {
 
 namespace fs = std::filesystem;
 const std::string kDir = std::string(RTHS_SOURCE_DIR) + "/data/rotor/";
@@ -154,5 +154,5 @@ TEST(BladeAerodynamics, FiveBladeInPlaneHubForceIsTheFilteredRootShear) {
               res.peak_force, 1e3 * res.peak_piston_velocity);
 }
 
-}  // namespace
+}  // namespace blade_aero_config_test
 }  // namespace rths::scenario

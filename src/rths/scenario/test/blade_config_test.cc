@@ -11,7 +11,7 @@
 #include "rths/core/testing/files.h"
 
 namespace rths::scenario {
-namespace {
+namespace blade_config_test {
 
 namespace fs = std::filesystem;
 const std::string kBladeFile = std::string(RTHS_SOURCE_DIR) + "/data/rotor/blade_5b_3p5hz.toml";
@@ -120,5 +120,5 @@ TEST(BladeConfig, BadInputNamesFileKeyAndValue) {
   EXPECT_NE(e.find("syntax.toml:"), std::string::npos) << e;
 }
 
-}  // namespace
+}  // namespace blade_config_test
 }  // namespace rths::scenario

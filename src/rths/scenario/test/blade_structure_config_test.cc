@@ -21,7 +21,7 @@
 #include "rths/structures/rotating_beam.h"
 
 namespace rths::scenario {
-namespace {
+namespace blade_structure_config_test {
 
 namespace fs = std::filesystem;
 using structures::BladeModeKind;
@@ -263,5 +263,5 @@ TEST(BladeStructure, BadStructureKeysNameFileKeyAndValue) {
   EXPECT_NE(ErrorOf(rl).find("root_loads.centrifugal_force"), std::string::npos) << ErrorOf(rl);
 }
 
-}  // namespace
+}  // namespace blade_structure_config_test
 }  // namespace rths::scenario

@@ -16,7 +16,7 @@
 #include "rths/scenario/scenario.h"
 
 namespace rths::scenario {
-namespace {
+namespace bmm_params_test {
 
 const std::string kFig9 = std::string(RTHS_SOURCE_DIR) + "/data/dampers/bmm_seed003_fig9.toml";
 const std::string kChar = std::string(RTHS_SOURCE_DIR) + "/scenarios/bmm_characterization.toml";
@@ -252,5 +252,5 @@ TEST(BmmParams, BadFilesNameTheFileTheKeyAndTheValue) {
   }
 }
 
-}  // namespace
+}  // namespace bmm_params_test
 }  // namespace rths::scenario

@@ -12,7 +12,7 @@
 #include "rths/scenario/run.h"
 
 namespace rths::scenario {
-namespace {
+namespace build_test {
 
 std::string Benchmark() { return std::string(RTHS_SOURCE_DIR) + "/scenarios/building_mr_benchmark.toml"; }
 
@@ -123,14 +123,14 @@ TEST(BuildTest, LehighAlphaScalesWithTheRate) {
   EXPECT_EQ(r.summary["steps"].get<long>(), 8192);
 }
 
-}  // namespace
+}  // namespace build_test
 }  // namespace rths::scenario
 
 #include "rths/core/testing/limit_malloc.h"
 #include "rths/hybrid/hybrid_test.h"
 
 namespace rths::scenario {
-namespace {
+namespace build_test {
 
 // The step path of every full benchmark configuration — tanh damper with its driver, LQG
 // controllers, servo-hydraulic or lag+delay actuator, compensators, sensors — allocates nothing.
@@ -148,11 +148,11 @@ TEST(BuildTest, EveryBenchmarkConfigurationStepsWithoutAllocating) {
   }
 }
 
-}  // namespace
+}  // namespace build_test
 }  // namespace rths::scenario
 
 namespace rths::scenario {
-namespace {
+namespace build_test {
 
 // A lab table keeps the settings of every compensator; choosing another one must not turn those
 // settings into "unknown key" errors.
@@ -164,11 +164,11 @@ TEST(BuildTest, EveryCompensatorBuildsFromTheBenchmarkLabTables) {
   }
 }
 
-}  // namespace
+}  // namespace build_test
 }  // namespace rths::scenario
 
 namespace rths::scenario {
-namespace {
+namespace build_test {
 
 // The hydraulic lag-damper models (issue 3 item 1) are reachable from a scenario and run in the
 // loop; a lightly loaded 15 kN damper under the benchmark building completes.
@@ -183,11 +183,11 @@ TEST(BuildTest, HydraulicDamperModelsBuildAndRun) {
   }
 }
 
-}  // namespace
+}  // namespace build_test
 }  // namespace rths::scenario
 
 namespace rths::scenario {
-namespace {
+namespace build_test {
 
 // A stop requested before the first step (a signal during set-up) still gives a complete summary:
 // stop.reason "signal" at t = 0, exit status 3, and no tracking criteria from a 1-sample record.
@@ -203,11 +203,11 @@ TEST(RunScenario, StopBeforeTheFirstStepGivesACompleteSummary) {
   EXPECT_TRUE(r.summary["tracking"].contains("note"));
 }
 
-}  // namespace
+}  // namespace build_test
 }  // namespace rths::scenario
 
 namespace rths::scenario {
-namespace {
+namespace build_test {
 
 // The LVDT's converter must not hide a stroke-limit crossing by saturating at the limit: a far
 // too strong excitation trips failsafe:stroke in the emulated lab as it does with direct coupling.
@@ -237,13 +237,13 @@ TEST(RunScenario, ShortLabRunReportsTrackingAsNotComputed) {
   EXPECT_TRUE(r.summary["tracking"].contains("note"));
 }
 
-}  // namespace
+}  // namespace build_test
 }  // namespace rths::scenario
 
 // Labs users define: `setup = "NAME"` selects the [lab.NAME] table (docs/scenarios.md,
 // "[lab.NAME]"); nothing about a lab is chosen in code by its name.
 namespace rths::scenario {
-namespace {
+namespace build_test {
 
 const std::string kBenchmark = Benchmark();
 const std::string kMyRig = std::string(RTHS_SOURCE_DIR) + "/scenarios/examples/my_rig.toml";
@@ -324,5 +324,5 @@ TEST(LabTables, BadLabKeysAreErrors) {
   EXPECT_NE(ErrorOf(s).find("'lab.my_rig.load_cell_kN'"), std::string::npos) << ErrorOf(s);
 }
 
-}  // namespace
+}  // namespace build_test
 }  // namespace rths::scenario

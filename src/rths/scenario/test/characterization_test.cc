@@ -15,7 +15,7 @@
 #include "rths/scenario/test/live_view_stub.h"
 
 namespace rths::scenario {
-namespace {
+namespace characterization_test {
 
 std::string Write(const std::string& name, const std::string& text) {
   auto p = std::filesystem::temp_directory_path() / name;
@@ -264,5 +264,5 @@ TEST(Characterization, LiveCurrentScaleAndOperatorStop) {
   EXPECT_EQ(r.summary["live_parameters"]["current_scale"]["final"], 0.5);
 }
 
-}  // namespace
+}  // namespace characterization_test
 }  // namespace rths::scenario

@@ -26,7 +26,7 @@
 #include "rths/runtime/signal_files.h"
 
 namespace rths::scenario {
-namespace {
+namespace failsafe_scenarios_test {
 
 namespace fs = std::filesystem;
 const fs::path kSource = RTHS_SOURCE_DIR;
@@ -272,5 +272,5 @@ TEST(FailsafeScenarios, CompensatorLimitCycleStopsOnOscillationWithTheForceLimit
   EXPECT_NEAR(watched["t"].back(), watched.summary["stop"]["time_s"].get<double>() + 0.5, 2e-3);
 }
 
-}  // namespace
+}  // namespace failsafe_scenarios_test
 }  // namespace rths::scenario

@@ -17,7 +17,7 @@
 #include "rths/scenario/scenario.h"
 
 namespace rths::scenario {
-namespace {
+namespace kinds_test {
 
 namespace fs = std::filesystem;
 const fs::path kSource = RTHS_SOURCE_DIR;
@@ -83,5 +83,5 @@ TEST(Kinds, RunScenarioRefusesAModeTheKindDoesNotRunIn) {
   }
 }
 
-}  // namespace
+}  // namespace kinds_test
 }  // namespace rths::scenario

@@ -14,7 +14,7 @@
 #include "rths/scenario/scenario.h"
 
 namespace rths::scenario {
-namespace {
+namespace live_gains_scenario_test {
 
 std::string Benchmark() { return std::string(RTHS_SOURCE_DIR) + "/scenarios/building_mr_benchmark.toml"; }
 
@@ -116,5 +116,5 @@ TEST(LiveGainsScenario, MaxCurrentZeroMidRunTurnsTheCommandOffFromTheNextStep) {
       << FormatSummary(r.summary);
 }
 
-}  // namespace
+}  // namespace live_gains_scenario_test
 }  // namespace rths::scenario

@@ -22,7 +22,7 @@
 #include "rths/scenario/rail_hil.h"
 
 namespace rths::scenario {
-namespace {
+namespace rail_composition_test {
 
 const std::string kScenario = std::string(RTHS_SOURCE_DIR) + "/scenarios/rail_mr200kn_clipped_optimal_lehigh.toml";
 
@@ -187,5 +187,5 @@ TEST(RailComposition, BadCompositionKeysAreRejected) {
   has(error_of({"vehicle.stroke_scale=0"}), {"vehicle.stroke_scale", "0"});
 }
 
-}  // namespace
+}  // namespace rail_composition_test
 }  // namespace rths::scenario

@@ -15,7 +15,7 @@
 #include "rths/scenario/test/live_view_stub.h"
 
 namespace rths::scenario {
-namespace {
+namespace rail_hil_live_test {
 
 std::string Rail() { return std::string(RTHS_SOURCE_DIR) + "/scenarios/rail_mr_hil.toml"; }
 
@@ -111,5 +111,5 @@ TEST(RailHilLive, OperatorStopAndLiveSkyhookGain) {
   EXPECT_EQ(view.rows_seen, f_des.size());  // the virtual run's tap: every row, in order
 }
 
-}  // namespace
+}  // namespace rail_hil_live_test
 }  // namespace rths::scenario

@@ -9,7 +9,7 @@
 #include "rths/core/error.h"
 
 namespace rths::scenario {
-namespace {
+namespace rail_hil_scenario_test {
 
 const std::string kScenario = std::string(RTHS_SOURCE_DIR) + "/scenarios/rail_mr_hil.toml";
 
@@ -63,5 +63,5 @@ TEST(RailHilScenario, BadKeysAreRejected) {
   EXPECT_EQ(ErrorOf({}), "");
 }
 
-}  // namespace
+}  // namespace rail_hil_scenario_test
 }  // namespace rths::scenario

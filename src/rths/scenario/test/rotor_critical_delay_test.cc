@@ -28,7 +28,7 @@
 #include "rths/scenario/scenario.h"
 
 namespace rths::scenario {
-namespace {
+namespace rotor_critical_delay_test {
 
 namespace fs = std::filesystem;
 const fs::path kSource = RTHS_SOURCE_DIR;
@@ -109,5 +109,5 @@ TEST(RotorCriticalDelay, AddedDelayAboveThePredictionTripsAndBelowItCompletes) {
   fs::remove_all(blade.parent_path());
 }
 
-}  // namespace
+}  // namespace rotor_critical_delay_test
 }  // namespace rths::scenario

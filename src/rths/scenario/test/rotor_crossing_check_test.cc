@@ -18,7 +18,7 @@
 #include "rths/scenario/scenario.h"
 
 namespace rths::scenario {
-namespace {
+namespace rotor_crossing_check_test {
 
 const std::string kScenario =
     std::string(RTHS_SOURCE_DIR) + "/scenarios/rotor_lag_damper_rtds.toml";
@@ -183,5 +183,5 @@ TEST(RotorCrossingCheck, DwellMatchesTheTransferSystemInsideATrippedLoop) {
   EXPECT_NEAR(dwell.gain_ratio, loop_gain, 0.1 * loop_gain);
 }
 
-}  // namespace
+}  // namespace rotor_crossing_check_test
 }  // namespace rths::scenario

@@ -11,7 +11,7 @@
 #include "rths/scenario/scenario.h"
 
 namespace rths::scenario {
-namespace {
+namespace rotor_rtds_scenario_test {
 
 const std::string kScenario = std::string(RTHS_SOURCE_DIR) + "/scenarios/rotor_lag_damper_rtds.toml";
 
@@ -164,5 +164,5 @@ TEST(RotorRtdsScenario, ScanThresholdBracketsThePredictedCriticalDelayForALinear
   EXPECT_EQ(scan.threshold, 2);
 }
 
-}  // namespace
+}  // namespace rotor_rtds_scenario_test
 }  // namespace rths::scenario

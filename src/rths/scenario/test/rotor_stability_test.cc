@@ -12,7 +12,7 @@
 #include "rths/integrators/rk4.h"
 
 namespace rths::scenario {
-namespace {
+namespace rotor_stability_test {
 
 using structures::kBladeModes;
 using structures::ModalState;
@@ -154,5 +154,5 @@ TEST(RotorStability, ScenarioPredictionNamesSlopeAndMode) {
   EXPECT_THROW(PredictRotorStability(s), ConfigError);
 }
 
-}  // namespace
+}  // namespace rotor_stability_test
 }  // namespace rths::scenario

@@ -9,7 +9,7 @@
 #include "rths/scenario/scenario.h"
 
 namespace rths::scenario {
-namespace {
+namespace table_reader_test {
 
 std::string ErrorOf(const std::function<void()>& f) {
   try {
@@ -72,5 +72,5 @@ TEST(LoadScenario, SyntaxErrorsGiveLineAndColumn) {
   EXPECT_NE(ErrorOf([&] { LoadScenario("/no/such/file.toml"); }).find("/no/such/file.toml: scenario file not found"), std::string::npos);
 }
 
-}  // namespace
+}  // namespace table_reader_test
 }  // namespace rths::scenario

@@ -8,7 +8,7 @@
 #include "rths/core/testing/limit_malloc.h"
 
 namespace rths::structures {
-namespace {
+namespace linear_mdof_test {
 
 TEST(LinearMdof, BenchmarkPresetIsSeed002InSI) {
   LinearMdof s(BenchmarkBuilding3Dof());
@@ -107,5 +107,5 @@ TEST(LinearMdof, ValidationNamesTheBadMatrix) {
   EXPECT_THROW(LinearMdof{q}, ConfigError);
 }
 
-}  // namespace
+}  // namespace linear_mdof_test
 }  // namespace rths::structures

@@ -12,7 +12,7 @@
 #include "rths/core/testing/limit_malloc.h"
 
 namespace rths::structures {
-namespace {
+namespace rail_vehicle_test {
 
 // Seed 003 Eq. (19) written out term by term (independent of the model's matrices): returns
 // [y', v'] for the state (y, v) and inputs y_r, F (vehicle side, force on the carbody).
@@ -183,5 +183,5 @@ TEST(RailVehicle, BadParametersNameTheField) {
   EXPECT_THROW(RailVehicleLateral(p, 1e-3), ConfigError);
 }
 
-}  // namespace
+}  // namespace rail_vehicle_test
 }  // namespace rths::structures
