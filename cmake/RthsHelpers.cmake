@@ -40,6 +40,19 @@ function(rths_test_build_settings target)
   endif()
 endfunction()
 
+# rths_program_build_settings(target)
+#   The command-line programs' own sources (rths, train_tf_bpnn, identify_mr200kn,
+#   calibrate_bmm_fig9, compare_mr_models) parse arguments with CLI11, which is header-only: a file
+#   with one CLI11 option compiles in 8.0 s at -O3 and 4.9 s at -O1 (user time, GCC 12). The
+#   programs call the libraries, compiled at the build type's flags, for every computation, so
+#   their own code is compiled at RTHS_PROGRAM_OPT (-O1).
+set(RTHS_PROGRAM_OPT "-O1" CACHE STRING "Optimisation of the command-line programs' own sources (empty: the build type's)")
+function(rths_program_build_settings target)
+  if(RTHS_PROGRAM_OPT)
+    target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:${RTHS_PROGRAM_OPT}>)
+  endif()
+endfunction()
+
 # rths_test(NAME test_name SOURCES ... DEPS ...)
 #   One GoogleTest executable, registered with ctest test by test. Tests know where the source
 #   tree is through RTHS_SOURCE_DIR (the committed data: data/, scenarios/) and the build tree

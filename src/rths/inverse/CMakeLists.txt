@@ -18,6 +18,7 @@ add_library(rths::inverse_training ALIAS rths_inverse_training)
 
 # train_tf_bpnn: builds data/inverse/*.json from an emulated specimen.
 add_executable(train_tf_bpnn train_tf_bpnn_main.cc)
+rths_program_build_settings(train_tf_bpnn)
 target_link_libraries(train_tf_bpnn PRIVATE rths_inverse_training CLI11::CLI11)
 
 rths_test(NAME inverse_test

@@ -7,6 +7,8 @@
 //     cycle with the force limit lifted — with exit status 3 and the recording kept.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -124,28 +126,75 @@ TEST(FailsafeScenarios, EveryKindHasItsSetups) {
   EXPECT_EQ(SetupsOfKind().size(), Kinds().size());
 }
 
-// Every scenario file in scenarios/ (sweep definitions, which name a `scenario`, are run through
-// the scenario they name), in every setup its kind has: none stops on anything but completion.
-TEST(FailsafeScenarios, NoShippedScenarioTripsInAnySetup) {
-  int runs = 0;
+// The scenario files of scenarios/, sorted; sweep definitions (which name a `scenario`) are run
+// through the scenario they name and are left out.
+std::vector<fs::path> ShippedScenarioFiles() {
+  std::vector<fs::path> files;
   for (const auto& entry : fs::directory_iterator(kSource / "scenarios")) {
     const fs::path file = entry.path();
     if (file.extension() != ".toml") continue;
     if (std::regex_search(Text(file), std::regex(R"(^scenario\s*=)", std::regex::multiline))) continue;
-    const auto s = LoadScenario(file.string(), {});
-    const Variants variants = KindOf(s).name == "hybrid" ? HybridVariants(s) : SetupsOfKind().at(KindOf(s).name);
-    for (const auto& v : variants) {
-      std::string what = file.filename().string();
-      for (const auto& set : v) what += " " + set;
-      const Outcome r = RunFile(file, v);
-      PrintMargins(what, r.summary);
-      const std::string reason = r.summary["stop"]["reason"].get<std::string>();
-      EXPECT_TRUE(reason == "completed" || reason == "converged") << what << ": " << reason;
-      ++runs;
+    files.push_back(file);
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+Variants VariantsOf(const fs::path& file) {
+  const auto s = LoadScenario(file.string(), {});
+  return KindOf(s).name == "hybrid" ? HybridVariants(s) : SetupsOfKind().at(KindOf(s).name);
+}
+
+// One shipped scenario file in one of its setups.
+struct ShippedRun {
+  fs::path file;
+  std::vector<std::string> overrides;
+  std::string name;  // the test's name: file stem and the setup's values
+};
+
+std::vector<ShippedRun> ShippedRuns() {
+  std::vector<ShippedRun> runs;
+  for (const auto& file : ShippedScenarioFiles()) {
+    const Variants variants = VariantsOf(file);
+    for (std::size_t i = 0; i < variants.size(); ++i) {
+      std::string name = file.stem().string();
+      if (variants.size() > 1) name += "_" + std::to_string(i);
+      runs.push_back({file, variants[i], name});
     }
   }
-  EXPECT_GE(runs, 30);
+  return runs;
 }
+
+// Each run is its own test, so that ctest runs them side by side.
+class ShippedScenario : public ::testing::TestWithParam<ShippedRun> {};
+
+// Every shipped scenario, in every setup its kind has: none stops on anything but completion.
+TEST_P(ShippedScenario, StopsOnlyOnCompletion) {
+  const ShippedRun& run = GetParam();
+  std::string what = run.file.filename().string();
+  for (const auto& set : run.overrides) what += " " + set;
+  const Outcome r = RunFile(run.file, run.overrides);
+  PrintMargins(what, r.summary);
+  const std::string reason = r.summary["stop"]["reason"].get<std::string>();
+  EXPECT_TRUE(reason == "completed" || reason == "converged") << what << ": " << reason;
+}
+
+// gtest prints a parameter by its bytes unless told: the file and setup, readably.
+void PrintTo(const ShippedRun& run, std::ostream* os) {
+  *os << run.file.filename().string();
+  for (const auto& set : run.overrides) *os << " " << set;
+}
+
+INSTANTIATE_TEST_SUITE_P(FailsafeScenarios, ShippedScenario, ::testing::ValuesIn(ShippedRuns()),
+                         [](const ::testing::TestParamInfo<ShippedRun>& info) {
+                           std::string name = info.param.name;
+                           for (char& c : name)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return name;
+                         });
+
+// The shipped files and their setups are at least the 30 runs docs/validation.md quotes margins of.
+TEST(FailsafeScenarios, ShippedScenariosAreAtLeastThirtyRuns) { EXPECT_GE(ShippedRuns().size(), 30u); }
 
 // A copy of the shipped blade (data/rotor/blade_5b_3p5hz.toml) with a seed-like third lag mode
 // and the seed's stroke. The shipped lag 3 carries 0.05 rad of hinge rotation per unit modal
