@@ -18,8 +18,8 @@ endfunction()
 # file's own helpers therefore live in a namespace of their own: in test files a namespace named
 # after the file, in library files names that say what they are.
 option(RTHS_UNITY_BUILD "Compile library and test sources in unity batches (faster fresh builds)" ON)
-set(RTHS_UNITY_BATCH 8 CACHE STRING "Library sources compiled together per unity batch")
-set(RTHS_UNITY_TEST_BATCH 4 CACHE STRING "Test sources compiled together per unity batch")
+set(RTHS_UNITY_BATCH 16 CACHE STRING "Library sources compiled together per unity batch")
+set(RTHS_UNITY_TEST_BATCH 8 CACHE STRING "Test sources compiled together per unity batch")
 if(RTHS_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)
   set(CMAKE_UNITY_BUILD_BATCH_SIZE ${RTHS_UNITY_BATCH})

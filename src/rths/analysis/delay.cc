@@ -12,7 +12,7 @@
 namespace rths::analysis {
 namespace {
 
-constexpr std::string_view kFn = "rths::analysis::EstimateDelay";
+constexpr std::string_view kEstimateDelayFn = "rths::analysis::EstimateDelay";
 
 // rho(m) over the overlap; 0 when either overlapping part is identically zero.
 double Correlation(std::span<const double> xt, std::span<const double> xm, long m) {
@@ -35,11 +35,12 @@ double Correlation(std::span<const double> xt, std::span<const double> xm, long 
 
 DelayEstimate EstimateDelay(std::span<const double> target, std::span<const double> measured,
                             double dt, double min_lag_s, double max_lag_s) {
-  internal::RequireSamples(kFn, "target", target, 3);
-  internal::RequireSameLength(kFn, "target", target, "measured", measured);
-  internal::RequirePositive(kFn, "dt", dt);
+  internal::RequireSamples(kEstimateDelayFn, "target", target, 3);
+  internal::RequireSameLength(kEstimateDelayFn, "target", target, "measured", measured);
+  internal::RequirePositive(kEstimateDelayFn, "dt", dt);
   if (!(std::isfinite(min_lag_s) && std::isfinite(max_lag_s) && min_lag_s <= max_lag_s)) {
-    throw ConfigError::At(kFn, "lag range", fmt::format("[{}, {}] s", min_lag_s, max_lag_s),
+    throw ConfigError::At(kEstimateDelayFn, "lag range",
+                          fmt::format("[{}, {}] s", min_lag_s, max_lag_s),
                           "empty or non-finite lag range", "finite min_lag_s <= max_lag_s");
   }
   // A small tolerance so that 0.050 s / (1/1000 s) = 50 is not floored to 49 by rounding.
@@ -49,7 +50,7 @@ DelayEstimate EstimateDelay(std::span<const double> target, std::span<const doub
   const long n = static_cast<long>(target.size());
   if (m_lo > m_hi || m_hi > n - 2 || m_lo < -(n - 2)) {
     throw ConfigError::At(
-        kFn, "lag range", fmt::format("[{}, {}] samples", m_lo, m_hi),
+        kEstimateDelayFn, "lag range", fmt::format("[{}, {}] samples", m_lo, m_hi),
         "no whole lag in range, or the range leaves < 2 overlapping samples",
         fmt::format("lags within [-{}, {}] samples at dt = {} s", n - 2, n - 2, dt));
   }
@@ -66,7 +67,7 @@ DelayEstimate EstimateDelay(std::span<const double> target, std::span<const doub
     }
   }
   if (!any_nonzero) {
-    throw ConfigError::At(kFn, "target/measured", "identically zero over the overlap",
+    throw ConfigError::At(kEstimateDelayFn, "target/measured", "identically zero over the overlap",
                           "correlation undefined", "signals with non-zero energy");
   }
   DelayEstimate est;

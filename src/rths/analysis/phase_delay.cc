@@ -14,20 +14,20 @@
 namespace rths::analysis {
 namespace {
 
-constexpr std::string_view kFn = "rths::analysis::PhaseDelay";
+constexpr std::string_view kPhaseDelayFn = "rths::analysis::PhaseDelay";
 
 // Index of the first non-zero coefficient; throws when none or a coefficient is not finite.
 std::size_t Leading(const std::vector<double>& p, std::string_view key) {
   for (double c : p) {
     if (!std::isfinite(c)) {
-      throw ConfigError::At(kFn, key, fmt::format("{}", c), "coefficient not finite",
+      throw ConfigError::At(kPhaseDelayFn, key, fmt::format("{}", c), "coefficient not finite",
                             "finite numbers");
     }
   }
   for (std::size_t i = 0; i < p.size(); ++i) {
     if (p[i] != 0.0) return i;
   }
-  throw ConfigError::At(kFn, key, fmt::format("[{}]", fmt::join(p, ", ")),
+  throw ConfigError::At(kPhaseDelayFn, key, fmt::format("[{}]", fmt::join(p, ", ")),
                         "polynomial is empty or all zero",
                         "coefficients in descending powers of s, one non-zero");
 }
@@ -75,8 +75,8 @@ double Phase(const TransferFunction& g, double w) {
 
 double PhaseDelay(const TransferFunction& g, double w) {
   if (!(w > 0.0) || !std::isfinite(w)) {
-    throw ConfigError::At(kFn, "omega", fmt::format("{}", w), "frequency must be positive",
-                          "> 0 rad/s");
+    throw ConfigError::At(kPhaseDelayFn, "omega", fmt::format("{}", w),
+                          "frequency must be positive", "> 0 rad/s");
   }
   return -Phase(g, w) / w;
 }
@@ -84,8 +84,8 @@ double PhaseDelay(const TransferFunction& g, double w) {
 double ResidualDelay(const TransferFunction& compensator, const TransferFunction& plant, double w,
                      double extra_delay_s) {
   if (!(w > 0.0) || !std::isfinite(w)) {
-    throw ConfigError::At(kFn, "omega", fmt::format("{}", w), "frequency must be positive",
-                          "> 0 rad/s");
+    throw ConfigError::At(kPhaseDelayFn, "omega", fmt::format("{}", w),
+                          "frequency must be positive", "> 0 rad/s");
   }
   return -(Phase(compensator, w) + Phase(plant, w)) / w + extra_delay_s;
 }

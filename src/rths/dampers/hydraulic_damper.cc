@@ -4,13 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "rths/core/error.h"
 
 namespace rths::dampers {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 bool Pos(double v) { return std::isfinite(v) && v > 0; }
 
@@ -103,7 +102,7 @@ void HydraulicDamperParams::Validate(std::string_view file, std::string_view pre
     if (!Pos(rv.seat_diameter)) Bad(file, vk + ".seat_diameter", rv.seat_diameter, "> 0 (m)");
     if (!Pos(rv.cd0) || rv.cd0 > 1) Bad(file, vk + ".cd0", rv.cd0, "in (0, 1]");
     if (!Pos(rv.gamma)) Bad(file, vk + ".gamma", rv.gamma, "> 0 (1/m)");
-    if (!Pos(rv.half_angle) || rv.half_angle >= kPi / 2)
+    if (!Pos(rv.half_angle) || rv.half_angle >= std::numbers::pi / 2)
       Bad(file, vk + ".half_angle", rv.half_angle, "in (0, pi/2) rad");
   }
 }
@@ -128,9 +127,9 @@ HydraulicDamper::HydraulicDamper(const HydraulicDamperParams& p, std::string_vie
   }
   for (int v = 0; v < n_valves_; ++v) {
     const ReliefValveParams& rv = p_.valves[v];
-    seat_area_[v] = kPi * rv.seat_diameter * rv.seat_diameter / 4;
+    seat_area_[v] = std::numbers::pi * rv.seat_diameter * rv.seat_diameter / 4;
     preload_x_[v] = rv.cracking_pressure * seat_area_[v] / rv.stiffness;
-    flow_gain_[v] = kPi * rv.seat_diameter * std::sin(rv.half_angle);
+    flow_gain_[v] = std::numbers::pi * rv.seat_diameter * std::sin(rv.half_angle);
   }
   Reset();
 }

@@ -17,7 +17,6 @@ namespace rths::identification {
 
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kMinRate = 1e-3;  // bounds of g and p in the output-error search, 1/s
 constexpr double kMaxRate = 1e5;
 
@@ -101,12 +100,14 @@ std::vector<double> SineSweep(const SineSweepSpec& s, double dt) {
     const double t = static_cast<double>(k) * dt;
     double w = 1.0;
     if (s.taper_s > 0.0) {
-      if (t < s.taper_s) w = 0.5 * (1.0 - std::cos(kPi * t / s.taper_s));
+      if (t < s.taper_s) w = 0.5 * (1.0 - std::cos(std::numbers::pi * t / s.taper_s));
       const double te = s.duration_s - t;
-      if (te < s.taper_s) w = 0.5 * (1.0 - std::cos(kPi * std::max(te, 0.0) / s.taper_s));
+      if (te < s.taper_s)
+        w = 0.5 * (1.0 - std::cos(std::numbers::pi * std::max(te, 0.0) / s.taper_s));
     }
     r[static_cast<std::size_t>(k)] =
-        s.amplitude_m * w * std::sin(2.0 * kPi * (s.f0_hz * t + 0.5 * sweep_rate * t * t));
+        s.amplitude_m * w *
+        std::sin(2.0 * std::numbers::pi * (s.f0_hz * t + 0.5 * sweep_rate * t * t));
   }
   return r;
 }
@@ -163,8 +164,9 @@ FirstOrderFit FitFirstOrder(const std::vector<double>& r, const std::vector<doub
   double sst = 0.0;
   for (double v : x) sst += (v - mean) * (v - mean);
   OeContext ctx{&r, &x, dt, sst > 0.0 ? 1.0 / sst : 1.0};
-  FirstOrderModel start = ls_ok ? fit.equation_error_model
-                                : FirstOrderModel{2 * kPi * 5.0, 2 * kPi * 5.0};
+  FirstOrderModel start =
+      ls_ok ? fit.equation_error_model
+            : FirstOrderModel{2 * std::numbers::pi * 5.0, 2 * std::numbers::pi * 5.0};
   std::vector<double> theta = {std::log(std::clamp(start.gain, kMinRate, kMaxRate)),
                                std::log(std::clamp(start.pole, kMinRate, kMaxRate))};
   nlopt::opt opt(nlopt::LN_BOBYQA, 2);

@@ -15,7 +15,6 @@
 namespace rths::identification {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
 constexpr double kDt = 1e-3;
 const double kBandHz[] = {17.0, 17.5, 18.0};
 
@@ -46,9 +45,9 @@ ForceRecord Sweep(double current, double seconds) {
   const int n = static_cast<int>(std::lround(seconds / kDt)) + 1;
   for (int i = 0; i < n; ++i) {
     const double t = i * kDt, f = f0 + (f1 - f0) * t / seconds;
-    const double phase = 2 * kPi * (f0 * t + 0.5 * (f1 - f0) * t * t / seconds);
+    const double phase = 2 * std::numbers::pi * (f0 * t + 0.5 * (f1 - f0) * t * t / seconds);
     r.x.push_back(a * std::sin(phase));
-    r.v.push_back(a * 2 * kPi * f * std::cos(phase));
+    r.v.push_back(a * 2 * std::numbers::pi * f * std::cos(phase));
     r.command.push_back(current);
   }
   return r;
@@ -56,7 +55,7 @@ ForceRecord Sweep(double current, double seconds) {
 
 ForceRecord Sine(double f_hz, double a, double current, double seconds) {
   ForceRecord r = Empty(BandSineName(f_hz), seconds);
-  const double w = 2 * kPi * f_hz;
+  const double w = 2 * std::numbers::pi * f_hz;
   const int n = static_cast<int>(std::lround(seconds / kDt)) + 1;
   for (int i = 0; i < n; ++i) {
     r.x.push_back(a * std::sin(w * i * kDt));
@@ -68,7 +67,8 @@ ForceRecord Sine(double f_hz, double a, double current, double seconds) {
 
 ForceRecord TwoTone(double current, double seconds) {
   ForceRecord r = Empty("two-tone 1.5 + 6 Hz", seconds);
-  const double w1 = 2 * kPi * 1.5, w2 = 2 * kPi * 6.0, a1 = 0.008, a2 = 0.0015;
+  const double w1 = 2 * std::numbers::pi * 1.5, w2 = 2 * std::numbers::pi * 6.0, a1 = 0.008,
+               a2 = 0.0015;
   const int n = static_cast<int>(std::lround(seconds / kDt)) + 1;
   for (int i = 0; i < n; ++i) {
     const double t = i * kDt;
@@ -157,7 +157,7 @@ std::string BandSineName(double hz) { return std::to_string(hz) + " Hz sine"; }
 
 double HarmonicAmplitude(const std::vector<double>& x, double dt, double f_hz, std::size_t first) {
   double cc = 0, ss = 0, cs = 0, xc = 0, xs = 0, c1 = 0, s1 = 0, x1 = 0, n = 0;
-  const double w = 2 * kPi * f_hz;
+  const double w = 2 * std::numbers::pi * f_hz;
   for (std::size_t i = first; i < x.size(); ++i) {
     const double c = std::cos(w * i * dt), s = std::sin(w * i * dt);
     cc += c * c, ss += s * s, cs += c * s, xc += x[i] * c, xs += x[i] * s;

@@ -12,7 +12,6 @@ namespace rths::scenario {
 namespace {
 using units::kKN;
 using units::kMm;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // JSON has no infinity: an off limit is null.
 nlohmann::json Num(double v, double scale = 1.0) {

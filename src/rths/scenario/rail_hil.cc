@@ -228,7 +228,6 @@ void ReadSensorsAndCurrentLoop(TableReader& r, RailHilSetup& c) {
 void ReadRailFailsafe(TableReader& r, RailHilSetup& c) {
   auto fsr = r.Sub("failsafe");
   auto& fc = c.failsafe;
-  constexpr double kInf = std::numeric_limits<double>::infinity();
   fc.stroke_m = fsr.Number("stroke_mm", kInf, 1e-3, kInf) * units::kMm;
   fc.velocity_mps = fsr.Number("velocity_mm_s", kInf, 1e-3, kInf) * units::kMm;
   fc.force_N = fsr.Number("force_kN", kInf, 1e-6, kInf) * units::kKN;

@@ -46,7 +46,6 @@ namespace fs = std::filesystem;
 using units::kKN;
 using units::kMm;
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr double kLeadFrequencyHz = 3.5;  // the rotor frequency, seed 000 Sec. 4
 
 // The command of an inner compensator delayed by d = (m + f) dt (m whole steps, 0 <= f < 1),

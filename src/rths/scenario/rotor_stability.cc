@@ -19,7 +19,6 @@ namespace rths::scenario {
 namespace {
 
 using nlohmann::json;
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 json NumberOrNull(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 json CountOrNull(int c) { return c >= 0 ? json(c) : json(nullptr); }

@@ -7,16 +7,19 @@
 
 #include <toml++/toml.h>
 
+#include <Eigen/Dense>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <set>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include <Eigen/Dense>
-
 namespace rths::scenario {
+
+// The open end of a key's allowed range (TableReader::Number's lo, hi).
+inline constexpr double kInf = std::numeric_limits<double>::infinity();
 
 class TableReader {
  public:

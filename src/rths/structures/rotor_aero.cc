@@ -12,15 +12,13 @@
 namespace rths::structures {
 namespace {
 
-constexpr double kPi = std::numbers::pi;
-
 // Cos/sin harmonics of N samples: k = 0 the mean, k ≥ 1 (2/N) Σ x cos kψ, (2/N) Σ x sin kψ.
 void Harmonics(const Eigen::MatrixXd& x, int col, int kmax, double* c, double* s) {
   const int n = static_cast<int>(x.rows());
   for (int k = 0; k <= kmax; ++k) {
     double a = 0, b = 0;
     for (int j = 0; j < n; ++j) {
-      const double psi = 2.0 * kPi * j / n;
+      const double psi = 2.0 * std::numbers::pi * j / n;
       a += x(j, col) * std::cos(k * psi);
       b += x(j, col) * std::sin(k * psi);
     }
@@ -129,7 +127,7 @@ RotorAero::RotorAero(const RotatingBeamParams& beam, const RotatingBeamModes& mo
   }
 }
 
-double RotorAero::solidity() const { return blades_ * p_.chord / (kPi * radius_); }
+double RotorAero::solidity() const { return blades_ * p_.chord / (std::numbers::pi * radius_); }
 
 RotorAero::SectionLoad RotorAero::Section(double r, double ut, double up, double theta) const {
   SectionLoad out;
@@ -149,10 +147,10 @@ RotorAero::SectionLoad RotorAero::Section(double r, double ut, double up, double
   if (u2 <= 0) return out;
   const double u = std::sqrt(u2);
   double alpha = theta - std::atan2(up, ut);
-  alpha = std::remainder(alpha, 2.0 * kPi);  // (−π, π]
+  alpha = std::remainder(alpha, 2.0 * std::numbers::pi);  // (−π, π]
   double ae = alpha;
-  if (ae > kPi / 2) ae -= kPi;
-  if (ae < -kPi / 2) ae += kPi;
+  if (ae > std::numbers::pi / 2) ae -= std::numbers::pi;
+  if (ae < -std::numbers::pi / 2) ae += std::numbers::pi;
   double cl = lift ? a.lift_slope * ae : 0.0;
   cl = std::clamp(cl, -a.cl_max, a.cl_max);
   const double cd = a.cd0 + a.cd1 * ae + a.cd2 * ae * ae;
@@ -239,7 +237,7 @@ RotorAeroSolution RotorAero::Solve(const RotorControls& c, const RotorFlow& f,
   s.modal_force = Eigen::MatrixXd::Zero(n, kBladeModes);
   s.root_load = Eigen::MatrixXd::Zero(n, 6);
   const double om = omega_;
-  auto psi_of = [n](int k) { return 2.0 * kPi * k / n; };
+  auto psi_of = [n](int k) { return 2.0 * std::numbers::pi * k / n; };
   auto eval_all = [&](const Eigen::MatrixXd& q, const Eigen::MatrixXd& qp, Eigen::MatrixXd& mf,
                       Eigen::MatrixXd& rl, double* cl) {
     double modal[kBladeModes], root[6];
@@ -350,7 +348,7 @@ RotorAeroSolution RotorAero::Solve(const RotorControls& c, const RotorFlow& f,
   s.thrust = blades_ * t / n;
   s.h_force = blades_ * h / n;
   s.torque = blades_ * torque / n;
-  const double area = kPi * radius_ * radius_, vt = omega_ * radius_;
+  const double area = std::numbers::pi * radius_ * radius_, vt = omega_ * radius_;
   s.ct = s.thrust / (p_.air_density * area * vt * vt);
   s.ct_over_sigma = s.ct / solidity();
   Eigen::MatrixXd tip(n, 1);
@@ -370,7 +368,7 @@ RotorAeroSolution RotorAero::Solve(const RotorControls& c, const RotorFlow& f,
 RotorTrimResult RotorAero::Trim() const {
   RotorTrimResult r;
   const double rho = p_.air_density, v = p_.flight_speed;
-  const double area = kPi * radius_ * radius_, vt = omega_ * radius_;
+  const double area = std::numbers::pi * radius_ * radius_, vt = omega_ * radius_;
   const double sigma = solidity(), a = p_.airfoil.lift_slope;
   r.drag = 0.5 * rho * v * v * p_.fuselage_drag_area;
   auto flow_for = [&](double thrust_required, double alpha, double lambda_guess) {
