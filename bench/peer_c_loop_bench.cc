@@ -35,10 +35,10 @@
 //                       cpu_ratio (user + system CPU of the child). Target: ratio <= 1.5.
 //   BM_Hdf5Layout/<l>   what signals.h5 costs by dataset layout, writing the same recording
 //                       (23 channels x 55031 float64) with the HDF5 C API the way
-//                       runtime::WriteSignalsHdf5 does, but: deflate4_chunk16k (= rths today),
-//                       deflate1_chunk16k, shuffle_deflate1_chunk16k, contiguous (no filter).
-//                       Counters: file_MB. Nothing outside bench/ is changed; this measures the
-//                       options for the lead.
+//                       runtime::WriteSignalsHdf5 does, in each layout: deflate4_chunk16k
+//                       (rths's layout before it went contiguous), deflate1_chunk16k,
+//                       shuffle_deflate1_chunk16k, contiguous (no filter; rths's now).
+//                       Counters: file_MB.
 #include <benchmark/benchmark.h>
 #include <hdf5.h>
 #include <spawn.h>
