@@ -3,6 +3,7 @@
 #include <Eigen/LU>
 
 #include "rths/core/error.h"
+#include "rths/core/small_product.h"
 
 namespace rths::integrators {
 
@@ -24,7 +25,7 @@ ChenRicles::ChenRicles(const Eigen::MatrixXd& M, const Eigen::MatrixXd& C, const
 
 void ChenRicles::Predict(const Eigen::Ref<const Eigen::VectorXd>& /*p_k*/,
                          const Eigen::Ref<const Eigen::VectorXd>& /*p_next_estimate*/) {
-  alpha_a_.noalias() = alpha_ * a_;
+  AssignProduct(alpha_a_, alpha_, a_);
   v_next_ = v_ + h_ * alpha_a_;
   x_next_ = x_ + h_ * v_ + (h_ * h_) * alpha_a_;
 }

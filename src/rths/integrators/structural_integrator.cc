@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "rths/core/error.h"
+#include "rths/core/small_product.h"
 #include "rths/integrators/chen_ricles.h"
 #include "rths/integrators/kr_alpha.h"
 #include "rths/integrators/newmark.h"
@@ -81,9 +82,9 @@ void StructuralIntegrator::EquilibriumAcceleration(const Eigen::Ref<const Eigen:
                                                    const Eigen::VectorXd& v,
                                                    Eigen::VectorXd& a_out) {
   residual_ = p;
-  residual_.noalias() -= c_ * v;
-  residual_.noalias() -= k_ * x;
-  a_out.noalias() = m_inv_ * residual_;
+  SubtractProduct(residual_, c_, v);
+  SubtractProduct(residual_, k_, x);
+  AssignProduct(a_out, m_inv_, residual_);
 }
 
 void StructuralIntegrator::Commit() {

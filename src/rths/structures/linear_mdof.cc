@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "rths/core/error.h"
+#include "rths/core/small_product.h"
 #include "rths/core/units.h"
 
 namespace rths::structures {
@@ -87,8 +88,8 @@ void LinearMdof::AbsoluteAcceleration(const Eigen::Ref<const Eigen::VectorXd>& x
                                       const Eigen::Ref<const Eigen::VectorXd>& v, double f,
                                       Eigen::Ref<Eigen::VectorXd> out) const noexcept {
   out.noalias() = minv_g_ * f;
-  out.noalias() -= minv_c_ * v;
-  out.noalias() -= minv_k_ * x;
+  SubtractProduct(out, minv_c_, v);
+  SubtractProduct(out, minv_k_, x);
 }
 
 Eigen::VectorXd LinearMdof::NaturalFrequenciesHz() const {

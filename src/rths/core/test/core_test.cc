@@ -159,3 +159,54 @@ TEST(Recording, SinkSeesEveryStoredRowInChannelOrderAndNotTheOverflowedOnes) {
 
 }  // namespace
 }  // namespace rths
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <random>
+
+#include "rths/core/small_product.h"
+
+namespace rths {
+namespace {
+
+// The 3 × 3 path of AssignProduct/SubtractProduct gives Eigen's general matrix–vector kernel's
+// results to the last bit (the shipped results must not move: docs/performance.md), on values
+// spread over many binades so that a different summation order would show; other sizes are
+// Eigen's product itself.
+TEST(SmallProduct, ThreeByThreeEqualsEigensKernelBitForBit) {
+  std::mt19937_64 gen(20261221);
+  std::uniform_real_distribution<double> mant(-1.0, 1.0);
+  std::uniform_int_distribution<int> expo(-30, 30);
+  auto value = [&] { return std::ldexp(mant(gen), expo(gen)); };
+  int differing_orders = 0;
+  for (int n : {3, 2, 4}) {
+    for (int trial = 0; trial < 2000; ++trial) {
+      Eigen::MatrixXd a(n, n);
+      Eigen::VectorXd x(n), y0(n);
+      for (Eigen::Index i = 0; i < a.size(); ++i) a.data()[i] = value();
+      for (int i = 0; i < n; ++i) {
+        x(i) = value();
+        y0(i) = value();
+      }
+      Eigen::VectorXd want_assign(n), got_assign(n);
+      want_assign.noalias() = a * x;
+      AssignProduct(got_assign, a, x);
+      Eigen::VectorXd want_sub = y0, got_sub = y0;
+      want_sub.noalias() -= a * x;
+      SubtractProduct(got_sub, a, x);
+      for (int i = 0; i < n; ++i) {
+        ASSERT_EQ(got_assign(i), want_assign(i)) << "n " << n << " trial " << trial << " row " << i;
+        ASSERT_EQ(got_sub(i), want_sub(i)) << "n " << n << " trial " << trial << " row " << i;
+      }
+      // The test can tell summation orders apart: pairing the last two terms first differs.
+      if (n == 3) {
+        const double other = a(2, 0) * x(0) + (a(2, 1) * x(1) + a(2, 2) * x(2));
+        differing_orders += other != want_assign(2);
+      }
+    }
+  }
+  EXPECT_GT(differing_orders, 100);
+}
+
+}  // namespace
+}  // namespace rths
