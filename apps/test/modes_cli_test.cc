@@ -222,11 +222,15 @@ TEST(Modes, LinkDropsAreCountedAndFilledByThePolicy) {
 
 TEST(Modes, ALinkStallLongerThanThePolicyTripsWithTheReasonRecorded) {
   auto d = Dir("lab_stall");
-  Background rig("lab --listen 127.0.0.1:0 " + kScenario + kSets + " --sessions 1 --faults stall_at=0.5,stall=0.05", d, "rig");
+  // The rig stalls for 300 ms at 0.5 s. With a 20 ms reply deadline the six missing replies that
+  // trip the link take 120 ms, inside the stall; a loaded machine's scheduling delays of a few ms
+  // (which the default one-period deadline would count as missing, and did, tripping the link at
+  // 0.33 s in a fresh-clone `make test`) are not counted.
+  Background rig("lab --listen 127.0.0.1:0 " + kScenario + kSets + " --sessions 1 --faults stall_at=0.5,stall=0.3", d, "rig");
   const int port = rig.Port();
   ASSERT_GT(port, 0) << Slurp(d / "rig.err");
   const int rc = RunCli("run " + kScenario + kSets + " --set duration_s=1.5 --mode lab --lab 127.0.0.1:" +
-                         std::to_string(port) + " --link-max-missing 5" + kNoAbort,
+                         std::to_string(port) + " --link-max-missing 5 --link-timeout-ms 20" + kNoAbort,
                      d);
   EXPECT_EQ(rc, 3) << Slurp(d / "stderr");
   json l = Summary(d);
