@@ -3,9 +3,9 @@
 // whatever the size; for 3 × 3 (the seed-002 building) these do the kernel's arithmetic in the
 // kernel's order — c = a₀x₀ + a₁x₁ + a₂x₂ accumulated column by column from the first, then
 // y ∓ c — on fixed-size vectors, without the kernel's call and blocking, so the results are the
-// same to the last bit (core/test/core_test.cc) (docs/performance.md, "The whole job"). Other
-// sizes take Eigen's product. y and x have unit inner stride (Eigen vectors, Ref<VectorXd>) and
-// do not alias a.
+// same to the last bit (test: core/test/core_test.cc; measured: docs/performance.md, "The whole
+// job"). Other sizes take Eigen's product. y and x have unit inner stride (Eigen vectors,
+// Ref<VectorXd>) and do not alias a.
 #pragma once
 
 #include <Eigen/Core>
