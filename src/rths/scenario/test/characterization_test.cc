@@ -138,16 +138,23 @@ TEST(Characterization, TriangularInMmDissipatesCVSquaredPerPeriod) {
       << FormatCharacterizationSummary(r.summary);
 }
 
+// The message of the ConfigError that running the scenario file raises ("" when it runs).
+std::string RunError(const std::string& file) {
+  try {
+    RunCharacterization(LoadScenario(file), RunOptions{});
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
 // Every motion key is in the [motion] table; errors name the key with its table.
 TEST(Characterization, MotionTableErrorsNameTheKey) {
   auto expect_error = [](const std::string& body, const char* key) {
-    auto f = Write("char_err.toml", "kind = \"characterization\"\n[motion]\namplitude_m = 0.01\n" + body);
-    try {
-      RunCharacterization(LoadScenario(f), RunOptions{});
-      ADD_FAILURE() << "no error for " << body;
-    } catch (const ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
-    }
+    const std::string m = RunError(Write(
+        "char_err.toml", "kind = \"characterization\"\n[motion]\namplitude_m = 0.01\n" + body));
+    ASSERT_FALSE(m.empty()) << "no error for " << body;
+    EXPECT_NE(m.find(key), std::string::npos) << m;
   };
   expect_error("type = \"square\"\nvelocity_m_s = 0.01\n[damper]\nmodel = \"bmm\"\n", "'motion.type'");
   expect_error("type = \"triangular\"\nvelocity_m_s = 0.01\nfrequency_hz = 1\n[damper]\nmodel = \"bmm\"\n",
@@ -173,27 +180,19 @@ TEST(Characterization, TopLevelMotionKeysAreRefusedWithTheTableForm) {
   auto f = Write("char_flat.toml",
                  "kind = \"characterization\"\nmotion = \"triangular\"\namplitude_m = 0.01\nvelocity_m_s = 0.01\n"
                  "[damper]\nmodel = \"bmm\"\n");
-  try {
-    RunCharacterization(LoadScenario(f), RunOptions{});
-    ADD_FAILURE() << "the top-level layout ran";
-  } catch (const ConfigError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("char_flat.toml"), std::string::npos) << m;
-    EXPECT_NE(m.find("key 'motion' = \"triangular\""), std::string::npos) << m;
-    EXPECT_NE(m.find("[motion] then type = \"triangular\""), std::string::npos) << m;
-  }
+  const std::string m = RunError(f);
+  EXPECT_FALSE(m.empty()) << "the top-level layout ran";
+  EXPECT_NE(m.find("char_flat.toml"), std::string::npos) << m;
+  EXPECT_NE(m.find("key 'motion' = \"triangular\""), std::string::npos) << m;
+  EXPECT_NE(m.find("[motion] then type = \"triangular\""), std::string::npos) << m;
   auto g = Write("char_flat_key.toml",
                  "kind = \"characterization\"\ncurrent_A = 0.4\n[motion]\namplitude_m = 0.01\nfrequency_hz = 1\n"
                  "[damper]\nmodel = \"bmm\"\n");
-  try {
-    RunCharacterization(LoadScenario(g), RunOptions{});
-    ADD_FAILURE() << "a top-level current_A ran";
-  } catch (const ConfigError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find("char_flat_key.toml"), std::string::npos) << m;
-    EXPECT_NE(m.find("key 'current_A'"), std::string::npos) << m;
-    EXPECT_NE(m.find("motion.current_A ([motion] then current_A = 0.4"), std::string::npos) << m;
-  }
+  const std::string mg = RunError(g);
+  EXPECT_FALSE(mg.empty()) << "a top-level current_A ran";
+  EXPECT_NE(mg.find("char_flat_key.toml"), std::string::npos) << mg;
+  EXPECT_NE(mg.find("key 'current_A'"), std::string::npos) << mg;
+  EXPECT_NE(mg.find("motion.current_A ([motion] then current_A = 0.4"), std::string::npos) << mg;
   EXPECT_THROW(RunCharacterization(LoadScenario(std::string(RTHS_SOURCE_DIR) + "/scenarios/bmm_characterization.toml",
                                                 {"current_A=0.8"}),
                                    RunOptions{}),
