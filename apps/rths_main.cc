@@ -36,7 +36,7 @@
 
 #include "rths/core/error.h"
 #if RTHS_HAVE_DASHBOARD
-#include "rths/dashboard/dashboard.h"
+#include "dashboard_module.h"
 #endif
 #include "rths/runtime/journal.h"
 #include "rths/scenario/kinds.h"
@@ -75,7 +75,7 @@ int CmdRun(const std::string& path, const std::vector<std::string>& sets, std::s
   o.progress = rths::apps::MakeProgress(quiet, s.name);
   if (!quiet) o.message = [](const std::string& m) { std::fprintf(stderr, "%s\n", m.c_str()); };
 #if RTHS_HAVE_DASHBOARD
-  std::unique_ptr<rths::dashboard::Dashboard> dashboard;
+  std::unique_ptr<rths::apps::DashboardModule> dashboard;
   if (!dash.endpoint.empty()) {
     if (!rths::scenario::KindOf(s).live_view)
       throw rths::ConfigError::At(
@@ -88,8 +88,8 @@ int CmdRun(const std::string& path, const std::vector<std::string>& sets, std::s
     std::stringstream ss(dash.channels);
     for (std::string c; std::getline(ss, c, ',');)
       if (!c.empty()) d.channels.push_back(c);
-    dashboard = std::make_unique<rths::dashboard::Dashboard>(d);
-    o.live = dashboard.get();
+    dashboard = std::make_unique<rths::apps::DashboardModule>(d);
+    o.live = dashboard->view();
     // One line on stdout (flushed: a script or a test reads the URL and the token from it).
     std::cout << "dashboard: " << dashboard->url() << " token " << dashboard->token() << std::endl;
   }

@@ -48,6 +48,7 @@ endfunction()
 #   their own code is compiled at RTHS_PROGRAM_OPT (-O1).
 set(RTHS_PROGRAM_OPT "-O1" CACHE STRING "Optimisation of the command-line programs' own sources (empty: the build type's)")
 function(rths_program_build_settings target)
+  set_target_properties(${target} PROPERTIES RTHS_STATIC_HDF5 ${RTHS_STATIC_HDF5})
   if(RTHS_PROGRAM_OPT)
     target_compile_options(${target} PRIVATE $<$<CONFIG:Release,RelWithDebInfo,MinSizeRel>:${RTHS_PROGRAM_OPT}>)
   endif()
@@ -70,4 +71,64 @@ function(rths_test)
     RTHS_BINARY_DIR="${PROJECT_BINARY_DIR}")
   include(GoogleTest)
   gtest_discover_tests(${ARG_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+endfunction()
+
+# rths_define_hdf5_targets()
+#   rths::hdf5 and rths::matio, what rths::runtime (signals.h5) and rths::matlab (.mat) link.
+#   Debian's libhdf5_serial.so needs libcurl and libcrypto for its read-only S3 driver; loading
+#   them maps 34 libraries and runs their constructors (GnuTLS, Kerberos, LDAP, OpenSSL): an empty
+#   program linked with libhdf5_serial.so starts in 5.5 ms, against 2.1 ms for one linked with the
+#   static libhdf5.a from the same package (libhdf5-dev), which brings in only the objects it
+#   calls and no S3 driver (docs/performance.md). So a target whose property RTHS_STATIC_HDF5 is
+#   true (the command-line programs, rths_program_build_settings) links the static archives of
+#   HDF5 and matio (libmatio-dev); every other target (tests, the Python module, which must be
+#   position-independent and may share the process with h5py's HDF5) links the shared ones.
+#   The choice is a generator expression evaluated for the target being linked.
+function(rths_define_hdf5_targets)
+  find_package(PkgConfig REQUIRED)
+  pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+  set(static_hdf5 "")
+  set(static_matio "")
+  if(RTHS_STATIC_HDF5)
+    foreach(lib ${HDF5_C_LIBRARIES})
+      if(lib MATCHES "/libhdf5\\.so$")
+        string(REGEX REPLACE "\\.so$" ".a" candidate "${lib}")
+        if(EXISTS "${candidate}")
+          set(static_hdf5 "${candidate}")
+        endif()
+      endif()
+    endforeach()
+    find_library(RTHS_MATIO_STATIC NAMES libmatio.a HINTS ${MATIO_LIBRARY_DIRS})
+    if(static_hdf5 AND RTHS_MATIO_STATIC)
+      set(static_matio "${RTHS_MATIO_STATIC}")
+    else()
+      message(STATUS "rths: no static HDF5/matio archive found: the programs link the shared libraries")
+      set(static_hdf5 "")
+    endif()
+  endif()
+  set(is_static "$<BOOL:$<TARGET_PROPERTY:RTHS_STATIC_HDF5>>")
+  if(NOT static_hdf5)
+    set(is_static "0")
+  endif()
+  add_library(rths_hdf5 INTERFACE)
+  target_include_directories(rths_hdf5 INTERFACE ${HDF5_INCLUDE_DIRS})
+  foreach(lib ${HDF5_C_LIBRARIES})
+    target_link_libraries(rths_hdf5 INTERFACE "$<$<NOT:${is_static}>:${lib}>")
+  endforeach()
+  if(static_hdf5)
+    # What libhdf5.a itself needs without the S3 driver (libhdf5.settings: "Extra libraries").
+    foreach(lib "${static_hdf5}" ${HDF5_C_LIBRARY_sz} ${HDF5_C_LIBRARY_z} ${CMAKE_DL_LIBS} m)
+      target_link_libraries(rths_hdf5 INTERFACE "$<${is_static}:${lib}>")
+    endforeach()
+  endif()
+  add_library(rths::hdf5 ALIAS rths_hdf5)
+
+  add_library(rths_matio INTERFACE)
+  target_include_directories(rths_matio INTERFACE ${MATIO_INCLUDE_DIRS})
+  target_link_libraries(rths_matio INTERFACE "$<$<NOT:${is_static}>:PkgConfig::MATIO>")
+  if(static_matio)
+    target_link_libraries(rths_matio INTERFACE "$<${is_static}:${static_matio}>")
+  endif()
+  target_link_libraries(rths_matio INTERFACE rths::hdf5)
+  add_library(rths::matio ALIAS rths_matio)
 endfunction()
