@@ -4,6 +4,7 @@
 #include <hdf5.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <stdexcept>
 
 namespace rths::runtime {
@@ -67,8 +68,15 @@ void WriteGroup(hid_t file, const std::string& path, const std::string& name, co
 
 }  // namespace
 
+void RemoveOldRunFile(const std::string& path) noexcept {
+  std::error_code ec;
+  if (std::filesystem::symlink_status(path, ec).type() == std::filesystem::file_type::regular)
+    std::filesystem::remove(path, ec);
+}
+
 void WriteSignalsHdf5(const std::string& path, const Recording& rec, const SignalFileInfo& info) {
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+  RemoveOldRunFile(path);
   hid_t file = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (file < 0) throw std::runtime_error(fmt::format("{}: cannot create the HDF5 file", path));
   try {
@@ -87,6 +95,7 @@ void WriteSignalsHdf5(const std::string& path, const Recording& rec, const Signa
 }
 
 void WriteSignalsCsv(const std::string& path, const Recording& rec) {
+  RemoveOldRunFile(path);
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error(fmt::format("{}: cannot create the CSV file", path));
   for (std::size_t c = 0; c < rec.channel_count(); ++c) {

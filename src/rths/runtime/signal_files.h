@@ -24,7 +24,16 @@ struct SignalFileInfo {
   std::map<std::string, const Recording*> groups = {};
 };
 
-// Throws std::runtime_error naming the path when the file cannot be written.
+// Before a run file is written: removes the regular file at `path` if there is one (not a
+// symbolic link, a directory or anything else), so that the file written next is a new inode.
+// Truncating the old file in place instead waits for its pages to reach the disk when it was
+// written moments ago (ext4 starts writing back a file replaced by truncation as soon as it is
+// closed): 3-4 ms per file when a run rewrites the same --out directory (docs/performance.md).
+// A file that cannot be removed is left for the open to report.
+void RemoveOldRunFile(const std::string& path) noexcept;
+
+// Throws std::runtime_error naming the path when the file cannot be written (the old file at
+// path, if any, is replaced: RemoveOldRunFile).
 void WriteSignalsHdf5(const std::string& path, const Recording& rec, const SignalFileInfo& info);
 // One header row "name [unit]", one row per sample, full double precision.
 void WriteSignalsCsv(const std::string& path, const Recording& rec);

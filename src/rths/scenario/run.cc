@@ -278,6 +278,7 @@ void WriteRunFiles(const RunOptions& o, const Recording& rec, const runtime::Sig
     r.files.push_back(csv);
   }
   std::string sj = (fs::path(o.out_dir) / "summary.json").string();
+  runtime::RemoveOldRunFile(sj);
   std::ofstream f(sj);
   f << r.summary.dump(2) << "\n";
   f.close();

@@ -62,5 +62,50 @@ TEST(SignalFiles, UnwritablePathIsAClearError) {
   }
 }
 
+// A rewritten run file is a new file, not the old one truncated in place (RemoveOldRunFile): a
+// hard link to the previous result keeps the previous bytes, a symbolic link is written through
+// and stays a link, and a path that is a directory is left alone (the write then fails).
+TEST(SignalFiles, RewritingReplacesTheOldFileWithoutTruncatingIt) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / "rths_sigfile_replace_test";
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string h5 = (dir / "signals.h5").string(), csv = (dir / "signals.csv").string();
+  Recording r = MakeRecording();
+  WriteSignalsHdf5(h5, r, {"first", 10.0, {}});
+  WriteSignalsCsv(csv, r);
+  fs::create_hard_link(h5, dir / "kept.h5");
+  fs::create_hard_link(csv, dir / "kept.csv");
+  const auto h5_size = fs::file_size(h5), csv_size = fs::file_size(csv);
+
+  Recording longer;
+  auto t = longer.Add("t", "s", "time");
+  longer.Reserve(50);
+  for (int k = 0; k < 50; ++k) {
+    longer.Set(t, k * 0.5);
+    longer.Commit();
+  }
+  WriteSignalsHdf5(h5, longer, {"second", 2.0, {}});
+  WriteSignalsCsv(csv, longer);
+  EXPECT_EQ(ReadSignalsHdf5(h5).at("t").size(), 50u);
+  EXPECT_EQ(ReadSignalsHdf5((dir / "kept.h5").string()).at("x1").size(), 5u);
+  EXPECT_EQ(fs::file_size(dir / "kept.h5"), h5_size);
+  EXPECT_EQ(fs::file_size(dir / "kept.csv"), csv_size);
+  EXPECT_EQ(fs::hard_link_count(h5), 1u);
+
+  // Through a symbolic link: the link stays, its target is written.
+  fs::create_symlink(dir / "kept.csv", dir / "link.csv");
+  WriteSignalsCsv((dir / "link.csv").string(), longer);
+  EXPECT_TRUE(fs::is_symlink(dir / "link.csv"));
+  EXPECT_GT(fs::file_size(dir / "kept.csv"), csv_size);
+
+  // A directory in the file's place is not removed.
+  fs::create_directories(dir / "taken.h5");
+  RemoveOldRunFile((dir / "taken.h5").string());
+  EXPECT_TRUE(fs::is_directory(dir / "taken.h5"));
+  EXPECT_THROW(WriteSignalsHdf5((dir / "taken.h5").string(), longer, {"third", 2.0, {}}), std::runtime_error);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace rths::runtime
