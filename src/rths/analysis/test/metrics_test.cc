@@ -27,6 +27,26 @@ TEST(Metrics, PeakFindsLargestMagnitudeAndItsTime) {
   EXPECT_DOUBLE_EQ(PeakAbs(x), 0.9);
 }
 
+// PeakAbs keeps eight running maxima: at every length (a tail shorter than the lanes, the
+// peak in any lane or in the tail) and with NaNs (skipped) and negative zeros it must return
+// exactly max |x_i| taken one sample at a time.
+TEST(Metrics, PeakAbsIsTheLargestMagnitudeAtEveryLengthAndPosition) {
+  for (std::size_t n = 1; n <= 41; ++n) {
+    for (std::size_t at = 0; at < n; ++at) {
+      std::vector<double> x(n);
+      for (std::size_t i = 0; i < n; ++i) x[i] = std::sin(0.7 * static_cast<double>(i + 3 * n)) * 0.5;
+      x[at] = (at % 2 ? -1.0 : 1.0) * (1.0 + 1e-16 * static_cast<double>(at));
+      if (n > 2) x[(at + 1) % n] = std::nan("");
+      if (n > 3) x[(at + 2) % n] = -0.0;
+      double expected = 0.0;
+      for (double v : x)
+        if (std::abs(v) > expected) expected = std::abs(v);
+      EXPECT_EQ(PeakAbs(x), expected) << "n = " << n << ", peak at " << at;
+    }
+  }
+  EXPECT_EQ(PeakAbs(std::vector<double>{std::nan(""), std::nan("")}), 0.0);
+}
+
 TEST(Metrics, RmsAndStdOfWholePeriodsOfASineAreAOverRoot2) {
   // 4 s at 1024 Hz of a 2.5 Hz sine: exactly 10 periods, so the discrete sums are exact.
   const double a = 0.037, c = 0.011;
