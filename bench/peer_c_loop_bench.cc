@@ -31,8 +31,10 @@
 //                       `rths run` process (scenario, passive_on, sim, the same record; writes
 //                       summary.json and signals.h5) against the peer_c_run process (reads the
 //                       record, integrates, prints the peaks). Counters: rths_ms, peer_ms and
-//                       ratio (wall, process start to exit), rths_cpu_ms, peer_cpu_ms and
-//                       cpu_ratio (user + system CPU of the child). Target: ratio <= 1.5.
+//                       ratio (wall, process start to exit; means), rths_median_ms,
+//                       peer_median_ms and median_ratio (the same from the medians),
+//                       rths_cpu_ms, peer_cpu_ms and cpu_ratio (user + system CPU of the
+//                       child). Target: ratio <= 1.5.
 //   BM_Hdf5Layout/<l>   what signals.h5 costs by dataset layout, writing the same recording
 //                       (23 channels x 55031 float64) with the HDF5 C API the way
 //                       runtime::WriteSignalsHdf5 does, in each layout: deflate4_chunk16k
@@ -382,6 +384,7 @@ void BM_WholeJob(benchmark::State& state) {
   rths.push_back(TheSetup().tmp + "/whole_job");
   const std::vector<std::string> peer{RTHS_PEER_EXE, TheSetup().record, Inputs().damper_params};
   double wall[2] = {0, 0}, cpu[2] = {0, 0};  // [0] rths, [1] peer
+  std::vector<double> walls[2];
   bool peer_first = true;
   for (auto _ : state) {
     for (int half = 0; half < 2; ++half) {
@@ -393,6 +396,7 @@ void BM_WholeJob(benchmark::State& state) {
       }
       wall[which] += w;
       cpu[which] += c;
+      walls[which].push_back(w);
     }
     peer_first = !peer_first;
   }
@@ -400,6 +404,16 @@ void BM_WholeJob(benchmark::State& state) {
   state.counters["rths_ms"] = wall[0] * k;
   state.counters["peer_ms"] = wall[1] * k;
   state.counters["ratio"] = wall[0] / wall[1];
+  // The medians too: on a shared VM a few slow processes (another tenant, writeback) move the
+  // means; the medians are the typical run.
+  auto median = [](std::vector<double> v) {
+    std::sort(v.begin(), v.end());
+    const std::size_t n = v.size();
+    return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  };
+  state.counters["rths_median_ms"] = 1e3 * median(walls[0]);
+  state.counters["peer_median_ms"] = 1e3 * median(walls[1]);
+  state.counters["median_ratio"] = median(walls[0]) / median(walls[1]);
   state.counters["rths_cpu_ms"] = cpu[0] * k;
   state.counters["peer_cpu_ms"] = cpu[1] * k;
   state.counters["cpu_ratio"] = cpu[0] / cpu[1];

@@ -28,6 +28,9 @@ int main(int argc, char** argv) {
   std::printf("peak drift [mm]          %9.1f %9.1f %9.1f\n", p.drift_mm[0], p.drift_mm[1], p.drift_mm[2]);
   std::printf("peak abs accel [g]       %9.3f %9.3f %9.3f\n", p.abs_accel_g[0], p.abs_accel_g[1], p.abs_accel_g[2]);
   std::printf("peak damper force [kN]   %9.1f\n", p.damper_force_kN);
+  // The phases, to set beside the `compute:` line of `rths run` (its step loop).
+  std::printf("time [ms]: parse %.2f, resample %.2f, setup %.2f, loop %.2f, peaks %.2f\n", 1e3 * r.parse_s,
+              1e3 * r.resample_s, 1e3 * r.setup_s, 1e3 * r.loop_s, 1e3 * r.peaks_s);
   rths::bench::PeerFree(&r);
   return 0;
 }
