@@ -44,41 +44,48 @@ std::pair<std::size_t, std::size_t> BinRange(std::string_view fn, const Spectrum
   return {k_lo, k_hi};
 }
 
-}  // namespace
-
-std::vector<double> WindowValues(Window window, std::size_t n) {
-  std::vector<double> w(n, 1.0);
-  const double two_pi_over_n = 2.0 * std::numbers::pi / static_cast<double>(n);
+// w[i] of the window over n samples, two_pi_over_n = 2 pi / n (the periodic forms above).
+inline double WindowValue(Window window, std::size_t i, double two_pi_over_n) {
   switch (window) {
     case Window::kRectangular:
-      break;
+      return 1.0;
     case Window::kHann:
-      for (std::size_t i = 0; i < n; ++i) {
-        w[i] = 0.5 - 0.5 * std::cos(two_pi_over_n * static_cast<double>(i));
-      }
-      break;
+      return 0.5 - 0.5 * std::cos(two_pi_over_n * static_cast<double>(i));
     case Window::kFlatTop: {
       constexpr double a0 = 0.21557895, a1 = 0.41663158, a2 = 0.277263158, a3 = 0.083578947,
                        a4 = 0.006947368;
-      for (std::size_t i = 0; i < n; ++i) {
-        const double q = two_pi_over_n * static_cast<double>(i);
-        w[i] = a0 - a1 * std::cos(q) + a2 * std::cos(2 * q) - a3 * std::cos(3 * q) +
-               a4 * std::cos(4 * q);
-      }
-      break;
+      const double q = two_pi_over_n * static_cast<double>(i);
+      return a0 - a1 * std::cos(q) + a2 * std::cos(2 * q) - a3 * std::cos(3 * q) + a4 * std::cos(4 * q);
     }
   }
-  return w;
+  return 1.0;
 }
 
-Spectrum AmplitudeSpectrum(std::span<const double> x, double dt, const SpectrumOptions& options) {
+// X_k, k = 0..nfft/2, of the windowed, mean-removed, zero-padded x, with the window's sums.
+struct WindowedTransform {
+  std::vector<std::complex<double>> bins;
+  double sum_w = 0.0, sum_w2 = 0.0;
+  std::size_t nfft = 0;
+  double fs = 0.0;
+  // c_k |X_k|^2 / (fs sum w^2): psd_k of the header.
+  double Psd(std::size_t k) const {
+    const bool single = (k == 0) || (nfft % 2 == 0 && k == nfft / 2);
+    const double c = single ? 1.0 : 2.0;
+    const double mag = std::abs(bins[k]);
+    return c * mag * mag / (fs * sum_w2);
+  }
+};
+
+WindowedTransform Transform(std::span<const double> x, double dt, const SpectrumOptions& options) {
   constexpr std::string_view kFn = "rths::analysis::AmplitudeSpectrum";
   internal::RequireSamples(kFn, "x", x, 2);
   internal::RequirePositive(kFn, "dt", dt);
   const std::size_t n = x.size();
-  const std::size_t nfft = options.nfft == 0 ? NextPowerOfTwo(n) : options.nfft;
-  if (nfft < n) {
-    throw ConfigError::At(kFn, "nfft", fmt::format("{}", nfft), "shorter than the signal",
+  WindowedTransform t;
+  t.nfft = options.nfft == 0 ? NextPowerOfTwo(n) : options.nfft;
+  t.fs = 1.0 / dt;
+  if (t.nfft < n) {
+    throw ConfigError::At(kFn, "nfft", fmt::format("{}", t.nfft), "shorter than the signal",
                           fmt::format("0 (next power of two) or >= {}", n));
   }
   double mean = 0.0;
@@ -86,34 +93,44 @@ Spectrum AmplitudeSpectrum(std::span<const double> x, double dt, const SpectrumO
     for (double v : x) mean += v;
     mean /= static_cast<double>(n);
   }
-  const std::vector<double> w = WindowValues(options.window, n);
-  double sum_w = 0.0, sum_w2 = 0.0;
-  std::vector<double> in(nfft, 0.0);
+  const double two_pi_over_n = 2.0 * std::numbers::pi / static_cast<double>(n);
+  std::vector<double> in(t.nfft, 0.0);
   for (std::size_t i = 0; i < n; ++i) {
-    in[i] = w[i] * (x[i] - mean);
-    sum_w += w[i];
-    sum_w2 += w[i] * w[i];
+    const double w = WindowValue(options.window, i, two_pi_over_n);
+    in[i] = w * (x[i] - mean);
+    t.sum_w += w;
+    t.sum_w2 += w * w;
   }
   Eigen::FFT<double> fft;
   fft.SetFlag(Eigen::FFT<double>::HalfSpectrum);
-  std::vector<std::complex<double>> out;
-  fft.fwd(out, in);
+  fft.fwd(t.bins, in);
+  return t;
+}
 
-  const double fs = 1.0 / dt;
-  const std::size_t n_bins = nfft / 2 + 1;
+}  // namespace
+
+std::vector<double> WindowValues(Window window, std::size_t n) {
+  std::vector<double> w(n);
+  const double two_pi_over_n = 2.0 * std::numbers::pi / static_cast<double>(n);
+  for (std::size_t i = 0; i < n; ++i) w[i] = WindowValue(window, i, two_pi_over_n);
+  return w;
+}
+
+Spectrum AmplitudeSpectrum(std::span<const double> x, double dt, const SpectrumOptions& options) {
+  const WindowedTransform t = Transform(x, dt, options);
+  const std::size_t n_bins = t.nfft / 2 + 1;
   Spectrum s;
-  s.nfft = nfft;
-  s.df_hz = fs / static_cast<double>(nfft);
+  s.nfft = t.nfft;
+  s.df_hz = t.fs / static_cast<double>(t.nfft);
   s.frequency_hz.resize(n_bins);
   s.amplitude.resize(n_bins);
   s.psd.resize(n_bins);
   for (std::size_t k = 0; k < n_bins; ++k) {
-    const bool single = (k == 0) || (nfft % 2 == 0 && k == nfft / 2);
+    const bool single = (k == 0) || (t.nfft % 2 == 0 && k == t.nfft / 2);
     const double c = single ? 1.0 : 2.0;
-    const double mag = std::abs(out[k]);
     s.frequency_hz[k] = static_cast<double>(k) * s.df_hz;
-    s.amplitude[k] = c * mag / sum_w;
-    s.psd[k] = c * mag * mag / (fs * sum_w2);
+    s.amplitude[k] = c * std::abs(t.bins[k]) / t.sum_w;
+    s.psd[k] = t.Psd(k);
   }
   return s;
 }
@@ -130,17 +147,22 @@ BandPeak PeakInBand(const Spectrum& spectrum, double f_lo_hz, double f_hi_hz) {
 double PowerBandwidth(std::span<const double> x, double dt, double fraction) {
   if (!(fraction > 0.0 && fraction <= 1.0))
     throw ConfigError::At("", "fraction", std::to_string(fraction), "rths::analysis::PowerBandwidth: out of range", "(0, 1]");
-  const Spectrum s = AmplitudeSpectrum(x, dt);
+  // AmplitudeSpectrum's psd_k and f_k, computed as there, without its other arrays (the
+  // excitation's bandwidth is computed once per test build: 55 031 samples for seed 002).
+  WindowedTransform t = Transform(x, dt, SpectrumOptions{});
+  const std::size_t n_bins = t.nfft / 2 + 1;
+  const double df = t.fs / static_cast<double>(t.nfft);
+  std::vector<double> psd(n_bins);
   double total = 0.0;
-  for (double p : s.psd) total += p;
+  for (std::size_t k = 0; k < n_bins; ++k) total += psd[k] = t.Psd(k);
   if (!(total > 0.0) || !std::isfinite(total))
     throw ConfigError::At("", "signal", "", "rths::analysis::PowerBandwidth: the signal has no power");
   double cum = 0.0;
-  for (std::size_t k = 0; k < s.psd.size(); ++k) {
-    cum += s.psd[k];
-    if (cum >= fraction * total) return s.frequency_hz[k];
+  for (std::size_t k = 0; k < n_bins; ++k) {
+    cum += psd[k];
+    if (cum >= fraction * total) return static_cast<double>(k) * df;
   }
-  return s.frequency_hz.back();
+  return static_cast<double>(n_bins - 1) * df;
 }
 
 double BandRms(const Spectrum& spectrum, double f_lo_hz, double f_hi_hz) {

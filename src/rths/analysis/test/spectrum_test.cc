@@ -79,6 +79,28 @@ TEST(Spectrum, PowerBandwidthFindsTheFrequencyHoldingTheFraction) {
   EXPECT_THROW(PowerBandwidth(x, kDt, 1.5), ConfigError);
 }
 
+// PowerBandwidth is its definition over AmplitudeSpectrum's psd (Hann, mean removed): the first
+// f_k whose cumulative psd reaches the fraction of the total, to the bit, at several fractions.
+TEST(Spectrum, PowerBandwidthIsItsDefinitionOverTheHannPsd) {
+  std::vector<double> x = Sine(7001, kDt, 3.1, 1.0);
+  const std::vector<double> y = Sine(7001, kDt, 57.0, 0.3, 0.4, 0.02);
+  for (std::size_t k = 0; k < x.size(); ++k) x[k] += y[k] + 1e-3 * std::sin(0.37 * static_cast<double>(k * k % 101));
+  const Spectrum s = AmplitudeSpectrum(x, kDt);
+  double total = 0.0;
+  for (double p : s.psd) total += p;
+  for (double fraction : {0.5, 0.9, 0.99, 0.999, 1.0}) {
+    double cum = 0.0, expected = s.frequency_hz.back();
+    for (std::size_t k = 0; k < s.psd.size(); ++k) {
+      cum += s.psd[k];
+      if (cum >= fraction * total) {
+        expected = s.frequency_hz[k];
+        break;
+      }
+    }
+    EXPECT_EQ(PowerBandwidth(x, kDt, fraction), expected) << "fraction " << fraction;
+  }
+}
+
 TEST(Spectrum, RectangularPsdIntegratesToTheVarianceExactly) {
   // Parseval with w = 1: sum psd df = sum (x - mean)^2 / N.
   std::mt19937 rng(3);
