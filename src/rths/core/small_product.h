@@ -6,6 +6,12 @@
 // same to the last bit (test: core/test/core_test.cc; measured: docs/performance.md, "The whole
 // job"). Other sizes take Eigen's product. y and x have unit inner stride (Eigen vectors,
 // Ref<VectorXd>) and do not alias a.
+//
+// The step's element-wise vector work (the integrators' state updates and copies, the structure's
+// load vector) is written as plain loops next to it for the same reason: Eigen's dynamic-size
+// expression costs 30-110 instructions on a 3-vector (callgrind, docs/performance.md) and a loop
+// a tenth of that, with each element's arithmetic exactly Eigen's (the same operations in the
+// same order, so the same bits).
 #pragma once
 
 #include <Eigen/Core>
@@ -42,6 +48,15 @@ void SubtractProduct(Y&& y, const Eigen::MatrixXd& a, const X& x) noexcept {
   } else {
     y.noalias() -= a * x;
   }
+}
+
+// y = x for vectors of the same size, without Eigen's resize check and vector loop (the step's
+// state copies; exact).
+template <class Y, class X>
+void CopyVector(Y& y, const X& x) noexcept {
+  const double* src = x.data();
+  double* dst = y.data();
+  for (Eigen::Index i = 0; i < x.size(); ++i) dst[i] = src[i];
 }
 
 }  // namespace rths

@@ -26,8 +26,12 @@ ChenRicles::ChenRicles(const Eigen::MatrixXd& M, const Eigen::MatrixXd& C, const
 void ChenRicles::Predict(const Eigen::Ref<const Eigen::VectorXd>& /*p_k*/,
                          const Eigen::Ref<const Eigen::VectorXd>& /*p_next_estimate*/) {
   AssignProduct(alpha_a_, alpha_, a_);
-  v_next_ = v_ + h_ * alpha_a_;
-  x_next_ = x_ + h_ * v_ + (h_ * h_) * alpha_a_;
+  // Element by element, the arithmetic of v + h αa and (x + h v) + h² αa (core/small_product.h).
+  const double h = h_, hh = h_ * h_;
+  for (Eigen::Index i = 0; i < x_.size(); ++i) {
+    v_next_[i] = v_[i] + h * alpha_a_[i];
+    x_next_[i] = x_[i] + h * v_[i] + hh * alpha_a_[i];
+  }
 }
 
 }  // namespace rths::integrators

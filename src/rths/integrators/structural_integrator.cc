@@ -81,16 +81,16 @@ void StructuralIntegrator::EquilibriumAcceleration(const Eigen::Ref<const Eigen:
                                                    const Eigen::VectorXd& x,
                                                    const Eigen::VectorXd& v,
                                                    Eigen::VectorXd& a_out) {
-  residual_ = p;
+  CopyVector(residual_, p);
   SubtractProduct(residual_, c_, v);
   SubtractProduct(residual_, k_, x);
   AssignProduct(a_out, m_inv_, residual_);
 }
 
 void StructuralIntegrator::Commit() {
-  x_ = x_next_;
-  v_ = v_next_;
-  a_ = a_next_;
+  CopyVector(x_, x_next_);
+  CopyVector(v_, v_next_);
+  CopyVector(a_, a_next_);
 }
 
 namespace internal {

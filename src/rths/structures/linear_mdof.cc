@@ -80,14 +80,17 @@ LinearMdof::LinearMdof(LinearMdofParams p) : p_(std::move(p)) {
 }
 
 void LinearMdof::Load(double f, double ag, Eigen::Ref<Eigen::VectorXd> out) const noexcept {
-  out.noalias() = p_.G * f;
-  out.noalias() -= ml_ * ag;
+  // Element by element, Eigen's arithmetic of out = G f; out -= ml ag (core/small_product.h).
+  for (Eigen::Index i = 0; i < out.size(); ++i) {
+    out[i] = p_.G[i] * f;
+    out[i] -= ml_[i] * ag;
+  }
 }
 
 void LinearMdof::AbsoluteAcceleration(const Eigen::Ref<const Eigen::VectorXd>& x,
                                       const Eigen::Ref<const Eigen::VectorXd>& v, double f,
                                       Eigen::Ref<Eigen::VectorXd> out) const noexcept {
-  out.noalias() = minv_g_ * f;
+  for (Eigen::Index i = 0; i < out.size(); ++i) out[i] = minv_g_[i] * f;
   SubtractProduct(out, minv_c_, v);
   SubtractProduct(out, minv_k_, x);
 }
