@@ -61,9 +61,12 @@ void BuildingSubstructure::Sense(std::span<double> y) const noexcept {
 
 double BuildingSubstructure::response() const noexcept {
   const Eigen::VectorXd& x = integrator_->x();
-  double resp = 0.0;
-  for (int i = 0; i < n_; ++i) resp = std::max(resp, std::abs(x(i)));
-  return std::isfinite(x.sum()) ? resp : std::nan("");
+  double resp = 0.0, sum = 0.0;  // the sum only tells whether every x_i is finite
+  for (int i = 0; i < n_; ++i) {
+    resp = std::max(resp, std::abs(x(i)));
+    sum += x(i);
+  }
+  return std::isfinite(sum) ? resp : std::nan("");
 }
 
 void BuildingSubstructure::Record(Recording& rec, Tick k) const noexcept {

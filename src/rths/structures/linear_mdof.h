@@ -60,6 +60,13 @@ class LinearMdof {
                             Eigen::Ref<Eigen::VectorXd> out) const noexcept;
   // Damper elongation d = −Gᵀ x and its rate.
   double InterfaceDisplacement(const Eigen::Ref<const Eigen::VectorXd>& x) const noexcept {
+    // Three floors (the step path, every step): Eigen's dot product in its order, the first
+    // two terms as one SSE2 pair, then the third, without its reduction machinery (the same
+    // bits; core/small_product.h).
+    if (x.size() == 3 && p_.G.size() == 3) {
+      const double* g = p_.G.data();
+      return -((g[0] * x[0] + g[1] * x[1]) + g[2] * x[2]);
+    }
     return -p_.G.dot(x);
   }
   // Undamped natural frequencies (Hz), ascending.
