@@ -484,3 +484,32 @@ TEST(CliBadInput, RotorRtdsGainWithoutPole) {
   ExpectBadInput(RunRths("run " + kRtds + " --set compensation.gain_1_s=166.5"),
                  {"'compensation.gain_1_s'", "166.5", "pole_1_s"});
 }
+
+// The dashboard lives in librths_dashboard.so beside the executable (dashboard/plugin.h): a bad
+// endpoint is still the user's input error (exit 2, from inside the module), and an executable
+// without its module says which file it could not load (exit 1) before the run starts.
+TEST(CliDashboardModule, BadEndpointAndMissingModuleAreClearErrors) {
+  const fs::path module = fs::path(kRths).parent_path() / "librths_dashboard.so";
+  if (!fs::exists(module)) GTEST_SKIP() << "built without the dashboard";
+  ExpectBadInput(RunRths("run " + kScenario + kSyn + " --dashboard 10.1.2.3:80 --quiet --out " +
+                         (TempDir() / "dash_remote").string()),
+                 {"--dashboard", "10.1.2.3", "loopback"});
+
+  const fs::path lone = TempDir() / "lone";
+  fs::remove_all(lone);
+  fs::create_directories(lone);
+  fs::copy_file(kRths, lone / "rths");
+  fs::permissions(lone / "rths", fs::perms::owner_exec, fs::perm_options::add);
+  const fs::path out = TempDir() / "dash_lone_out";
+  fs::remove_all(out);
+  fs::path errf = TempDir() / "dash_lone.stderr";
+  const std::string cmd = (lone / "rths").string() + " run " + kScenario + kSyn + " --dashboard 127.0.0.1:0 --quiet --out " +
+                          out.string() + " > /dev/null 2> " + errf.string();
+  const int rc = std::system(cmd.c_str());
+  EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 1) << rc;
+  std::ifstream in(errf);
+  const std::string err((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_NE(err.find("--dashboard: cannot load " + (lone / "librths_dashboard.so").string()), std::string::npos) << err;
+  EXPECT_FALSE(fs::exists(out / "summary.json"));
+  fs::remove_all(lone);
+}
