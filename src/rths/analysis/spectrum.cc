@@ -67,12 +67,12 @@ struct WindowedTransform {
   double sum_w = 0.0, sum_w2 = 0.0;
   std::size_t nfft = 0;
   double fs = 0.0;
+  // c_k of the header: 1 at k = 0 and k = nfft/2 (nfft even), else 2.
+  double OneSided(std::size_t k) const { return (k == 0) || (nfft % 2 == 0 && k == nfft / 2) ? 1.0 : 2.0; }
   // c_k |X_k|^2 / (fs sum w^2): psd_k of the header.
   double Psd(std::size_t k) const {
-    const bool single = (k == 0) || (nfft % 2 == 0 && k == nfft / 2);
-    const double c = single ? 1.0 : 2.0;
     const double mag = std::abs(bins[k]);
-    return c * mag * mag / (fs * sum_w2);
+    return OneSided(k) * mag * mag / (fs * sum_w2);
   }
 };
 
@@ -126,10 +126,8 @@ Spectrum AmplitudeSpectrum(std::span<const double> x, double dt, const SpectrumO
   s.amplitude.resize(n_bins);
   s.psd.resize(n_bins);
   for (std::size_t k = 0; k < n_bins; ++k) {
-    const bool single = (k == 0) || (t.nfft % 2 == 0 && k == t.nfft / 2);
-    const double c = single ? 1.0 : 2.0;
     s.frequency_hz[k] = static_cast<double>(k) * s.df_hz;
-    s.amplitude[k] = c * std::abs(t.bins[k]) / t.sum_w;
+    s.amplitude[k] = t.OneSided(k) * std::abs(t.bins[k]) / t.sum_w;
     s.psd[k] = t.Psd(k);
   }
   return s;
