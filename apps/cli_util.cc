@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <ctime>
+#include <filesystem>
 #include <memory>
 
 namespace rths::apps {
@@ -30,6 +31,12 @@ std::function<void(double)> MakeProgress(bool quiet, const std::string& label) {
     }
     std::fflush(stderr);
   };
+}
+
+std::string BesideExecutable(const std::string& file) {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ((ec ? std::filesystem::path(".") : exe.parent_path()) / file).string();
 }
 
 std::string Timestamp() {

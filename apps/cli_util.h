@@ -14,6 +14,11 @@ std::function<void(double fraction)> MakeProgress(bool quiet, const std::string&
 // Local time as YYYYmmdd-HHMMSS, for default run directories.
 std::string Timestamp();
 
+// The path of `file` in the directory of the running executable (/proc/self/exe, symbolic links
+// resolved; the current directory if that cannot be read): where the modules that rths loads on
+// demand live (librths_mpi.so, librths_dashboard.so).
+std::string BesideExecutable(const std::string& file);
+
 // The one-line error for a command line whose first word is not one of `commands` (`given` empty:
 // no command at all), e.g.
 //   unknown command 'frobnicate'; commands: run, lab, ... (rths --help describes them)

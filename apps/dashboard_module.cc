@@ -3,18 +3,16 @@
 #include <dlfcn.h>
 #include <fmt/format.h>
 
-#include <filesystem>
 #include <stdexcept>
 
 #include "rths/core/error.h"
+#include "cli_util.h"
 #include "rths/dashboard/plugin.h"
 
 namespace rths::apps {
 
 DashboardModule::DashboardModule(const dashboard::DashboardOptions& options) {
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  const std::string module = ((ec ? std::filesystem::path(".") : exe.parent_path()) / dashboard::kPluginFile).string();
+  const std::string module = BesideExecutable(dashboard::kPluginFile);
   // RTLD_LOCAL: the module's copies of the rths libraries it links stay its own.
   void* h = dlopen(module.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (!h) throw std::runtime_error(fmt::format("--dashboard: cannot load {}: {}", module, dlerror()));

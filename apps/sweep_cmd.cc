@@ -48,9 +48,7 @@ struct MpiApi {
 };
 
 MpiApi LoadMpi() {
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  const std::string module = ((ec ? std::filesystem::path(".") : exe.parent_path()) / "librths_mpi.so").string();
+  const std::string module = rths::apps::BesideExecutable("librths_mpi.so");
   // RTLD_GLOBAL: OpenMPI's own components (dlopened by libmpi) resolve MPI symbols globally.
   void* h = dlopen(module.c_str(), RTLD_NOW | RTLD_GLOBAL);
   if (!h) throw std::runtime_error(fmt::format("rths sweep under an MPI launcher: cannot load {}: {}", module, dlerror()));
